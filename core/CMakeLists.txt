@@ -1,4 +1,5 @@
 # core: pure math, no I/O, no threads, no clocks, no JSON (Eigen and Ceres only).
+add_subdirectory(common)
 add_subdirectory(geometry)
 foreach(part estimation rmp control)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)

@@ -18,4 +18,8 @@ file(GLOB PLUMBLINE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(plumbline-bench ${PLUMBLINE_BENCH_SOURCES})
 target_link_libraries(plumbline-bench PRIVATE benchmark::benchmark benchmark::benchmark_main plumbline_warnings
                                               plumbline_test_support)
-include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_deps.cmake)
+# Each module's benchmarks declare what they link in tests/bench/<module>.cmake.
+file(GLOB PLUMBLINE_BENCH_DEPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cmake)
+foreach(deps ${PLUMBLINE_BENCH_DEPS})
+  include(${deps})
+endforeach()
