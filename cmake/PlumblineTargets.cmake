@@ -4,6 +4,11 @@
 # CMake marks SYSTEM, so their warnings never reach us.
 add_library(plumbline_warnings INTERFACE)
 target_compile_options(plumbline_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string concatenation at -O3
+# (GCC bug 105329, fixed in GCC 13): the check is off there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(plumbline_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_library(plumbline_sanitizers INTERFACE)
 if(PLUMBLINE_SANITIZE)
