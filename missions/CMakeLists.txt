@@ -1,0 +1,2 @@
+# missions: plans and their formats, the sequencer, accuracy metrics (depends on core and config only).
+add_subdirectory(plan)
