@@ -82,7 +82,7 @@ struct PlanParseOptions {
   double dxf_label_radius = 1.0;
 };
 
-/// Checks a parsed plan: at least one point, finite numbers, unique ids, positive tolerances, groups
+/// Checks a parsed plan: at least one point, finite numbers, UTF-8 text, unique ids, positive tolerances, groups
 /// naming existing points with positive tolerances, points inside the workspace, the size limit. Adds
 /// one issue per problem to `errors`.
 void validate_plan(const Plan& plan, const PlanParseOptions& options, std::vector<PlanIssue>& errors);

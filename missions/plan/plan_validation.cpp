@@ -1,4 +1,5 @@
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <unordered_map>
 
@@ -15,6 +16,20 @@ std::string format_issue(const std::string& file, const PlanIssue& issue) {
   return s + issue.message;
 }
 
+namespace {
+
+// Plans travel as JSON (API, store, reports), which must be UTF-8: nlohmann's serializer is the check.
+bool valid_utf8(const std::string& s) {
+  try {
+    (void)nlohmann::json(s).dump();
+    return true;
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 void validate_plan(const Plan& plan, const PlanParseOptions& options, std::vector<PlanIssue>& errors) {
   if (plan.points.empty()) {
     errors.push_back({0, 0, "points", "the plan has no points"});
@@ -26,10 +41,15 @@ void validate_plan(const Plan& plan, const PlanParseOptions& options, std::vecto
                           std::to_string(options.max_points)});
     return;
   }
+  if (!valid_utf8(plan.name)) errors.push_back({0, 0, "name", "the plan's name is not valid UTF-8"});
   std::unordered_map<std::string, int> first_line;
   for (const PlanPoint& p : plan.points) {
     const std::string where = "point '" + p.id + "'";
     if (p.id.empty()) errors.push_back({p.line, 0, "id", "a point has an empty id"});
+    if (!valid_utf8(p.id) || !valid_utf8(p.description)) {
+      errors.push_back({p.line, 0, "text", "id or description is not valid UTF-8"});
+      continue;
+    }
     const auto [it, inserted] = first_line.emplace(p.id, p.line);
     if (!inserted && !p.id.empty()) {
       errors.push_back({p.line, 0, "id",
@@ -50,6 +70,10 @@ void validate_plan(const Plan& plan, const PlanParseOptions& options, std::vecto
   }
   std::set<std::string> group_ids;
   for (const PlanGroup& g : plan.groups) {
+    if (!valid_utf8(g.id)) {
+      errors.push_back({0, 0, "group", "a group id is not valid UTF-8"});
+      continue;
+    }
     const std::string where = "group '" + g.id + "'";
     if (!group_ids.insert(g.id).second) errors.push_back({0, 0, where, "duplicate group id"});
     if (g.point_ids.size() < 2) errors.push_back({0, 0, where, "a group needs at least two points"});

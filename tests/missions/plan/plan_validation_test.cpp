@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "missions/plan/plan.hpp"
+#include "missions/plan/plan_csv.hpp"
 #include "missions/plan/plan_json.hpp"
 #include "tests/missions/plan/plan_test_util.hpp"
 
@@ -40,6 +41,14 @@ TEST(PlanValidation, GroupsMustNameExistingPoints) {
       "groups": [{"id": "g", "points": ["a", "c"], "relative_tolerance_mm": 1}]})", {});
   ASSERT_FALSE(r.ok());
   EXPECT_NE(errors_of(r).find("unknown point 'c'"), std::string::npos) << errors_of(r);
+}
+
+TEST(PlanValidation, TextMustBeUtf8) {
+  const PlanParseResult r = parse_plan_csv("1,10,20,3,caf\xe9\n", {});  // Latin-1, not UTF-8
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.errors.at(0).line, 1);
+  EXPECT_NE(r.errors.at(0).message.find("UTF-8"), std::string::npos);
+  EXPECT_TRUE(parse_plan_csv("1,10,20,3,caf\xc3\xa9\n", {}).ok());
 }
 
 TEST(PlanValidation, FormatIssueReadsLikeACompilerMessage) {
