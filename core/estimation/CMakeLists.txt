@@ -1,0 +1,4 @@
+# core/estimation: the dual-graph sensor fusion of SPEC 3 on Ceres (no I/O, no threads, no clocks).
+plumbline_module(NAME core_estimation
+  SOURCES imu_preintegration.cpp local_factors.cpp global_factors.cpp marginalization.cpp
+  PUBLIC_DEPS plumbline::core_geometry plumbline::core_common Ceres::ceres Eigen3::Eigen)
