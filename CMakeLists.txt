@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(plumbline VERSION 0.1.0 LANGUAGES CXX)
+project(plumbline VERSION 0.1.0 LANGUAGES C CXX)  # C for the DDS types idlc generates
 
 # One build for the whole robot: pure math (core), its configuration loaders (config), missions, drivers
 # and the onboard service. The link graph of the module targets enforces DESIGN.md's dependency rule:

@@ -1,0 +1,8 @@
+# drivers/dds: the robot link over Eclipse Cyclone DDS (SPEC 9). The IDL is the contract; idlc generates
+# its C types.
+idlc_generate(TARGET plumbline_robot_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/plumbline_robot.idl WARNINGS no-implicit-extensibility)
+target_link_libraries(plumbline_robot_idl INTERFACE CycloneDDS::ddsc)
+
+plumbline_module(NAME drivers_dds
+  SOURCES dds_domain.cpp dds_endpoints.cpp message_codec.cpp
+  PUBLIC_DEPS plumbline::core_common plumbline::core_geometry plumbline_robot_idl CycloneDDS::ddsc)
