@@ -6,7 +6,7 @@ target_include_directories(plumbline_test_support INTERFACE ${CMAKE_SOURCE_DIR})
 target_link_libraries(plumbline_test_support INTERFACE Eigen3::Eigen)
 
 # The tests mirror the source tree; folders of later issues join as they land.
-foreach(dir core/geometry core/estimation core/rmp core/control config missions drivers service integration e2e
+foreach(dir core/geometry core/estimation core/rmp core/control config missions drivers service cli integration e2e
             fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

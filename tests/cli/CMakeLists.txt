@@ -1,0 +1,26 @@
+# The `plumbline` tool as a user runs it: exit codes and what it prints.
+if(NOT TARGET plumbline)
+  return()
+endif()
+set(_examples ${CMAKE_SOURCE_DIR}/missions/examples)
+set(_bad_csv ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-plan.csv)
+
+add_test(NAME cli_plan_validate_good COMMAND plumbline plan validate ${_examples}/bracket-20.csv)
+set_tests_properties(cli_plan_validate_good PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "valid plan 'bracket-20.csv': 20 points \\(20 with z\\), 0 groups")
+
+add_test(NAME cli_plan_validate_bad COMMAND plumbline plan validate ${_bad_csv})
+set_tests_properties(cli_plan_validate_bad PROPERTIES LABELS unit WILL_FAIL ON)
+add_test(NAME cli_plan_validate_bad_names_lines COMMAND plumbline plan validate ${_bad_csv})
+set_tests_properties(cli_plan_validate_bad_names_lines PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "bad-plan.csv:3:3: northing: '4.9x' is not a number")
+
+add_test(NAME cli_plan_convert_dxf COMMAND plumbline plan convert ${_examples}/bracket-20.dxf --to json)
+set_tests_properties(cli_plan_convert_dxf PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"format\": \"plumbline.plan\".*\"id\": \"B5-4\"")
+
+add_test(NAME cli_plan_convert_columns COMMAND plumbline plan convert ${_examples}/bracket-20.csv --columns PENZD --to json)
+set_tests_properties(cli_plan_convert_columns PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"x\": 4.96")
+
+add_test(NAME cli_plan_unknown_format COMMAND plumbline plan validate ${_examples}/bracket-20.csv --format pdf)
+set_tests_properties(cli_plan_unknown_format PROPERTIES LABELS unit WILL_FAIL ON)
