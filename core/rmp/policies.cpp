@@ -1,0 +1,144 @@
+#include "core/rmp/policies.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plumbline::rmp {
+namespace {
+
+constexpr int kX = 0;
+constexpr int kY = 1;
+constexpr int kZ = 2;
+constexpr int kYaw = 5;
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 6> base_jacobian(const Eigen::Matrix3d& R_XO) {
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+  J.topLeftCorner<3, 3>() = R_XO;
+  J.bottomRightCorner<3, 3>() = R_XO;
+  return J;
+}
+
+Eigen::Matrix<double, 6, 3> end_effector_jacobian() {
+  Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
+  J(kX, 0) = 1.0;
+  J(kY, 1) = 1.0;
+  J(kYaw, 2) = 1.0;
+  return J;
+}
+
+PolicyValue ee_navigation(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
+                          const EeNavigationParams& p) {
+  PolicyValue out;  // task axes: B's; R_XC = I
+  if (!in.has_tool_pose) {
+    return out;
+  }
+  const Eigen::Vector3d p_BT = geometry::pen_tip_in_building(in.X_BO, in.X_OI, extrinsics, in.X_ST).translation();
+  const Eigen::Vector2d error = (in.p_BT_target - p_BT).head<2>();
+  out.task.f.head<2>() = attractor_accel<2>(error, in.v_ee_B, p.attractor);
+  out.task.metric(kX) = p.weight;
+  out.task.metric(kY) = p.weight;
+  out.valid = true;
+  return out;
+}
+
+PolicyValue spring_loading(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
+                           const SpringLoadingParams& p) {
+  PolicyValue out;
+  const Eigen::Matrix3d R_OS = in.X_OI.rotation() * extrinsics.X_IS.rotation();
+  out.R_XC = R_OS.transpose();
+  if (!in.has_tool_pose) {
+    return out;
+  }
+  // Raising the base along z_S by dz shortens p_ST's z by dz, so the compression grows by dz.
+  const double compression = p.unloaded_height - in.X_ST.translation().z();
+  const double v_z_S = (out.R_XC * in.v_OI_O).z();
+  out.task.f(kZ) = attractor_accel(p.set_point - compression, v_z_S, p.attractor);
+  out.task.metric(kZ) = p.weight * std::exp(-p.decay * std::max(0.0, compression - p.set_point));
+  out.valid = true;
+  return out;
+}
+
+PolicyValue depth_servoing(const PolicyInputs& in, const DepthServoingParams& p) {
+  PolicyValue out;
+  out.R_XC = in.X_OI.rotation().transpose();
+  if (!in.has_depth) {
+    return out;
+  }
+  // Raising the base along z_I by dz shortens the distance by dz: accelerate up by the excess distance.
+  const double distance = in.depth - p.platform_offset;
+  const double v_z_I = (out.R_XC * in.v_OI_O).z();
+  out.task.f(kZ) = attractor_accel(distance - p.contact_distance, v_z_I, p.attractor);
+  out.task.metric(kZ) = p.weight;
+  out.valid = true;
+  return out;
+}
+
+PolicyValue ee_following(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
+                         const EeFollowingParams& p) {
+  PolicyValue out;
+  const Eigen::Matrix3d R_OS = in.X_OI.rotation() * extrinsics.X_IS.rotation();
+  const Eigen::Matrix3d R_SO = R_OS.transpose();
+  out.R_XC = R_SO;
+  if (!in.has_tool_pose) {
+    return out;
+  }
+  // x = -p_ST, x_0 = 0: the error is p_ST. Its rate is the base's velocity relative to the tool's.
+  const Eigen::Vector3d v_tool_B(in.v_ee_B.x(), in.v_ee_B.y(), 0.0);
+  const Eigen::Vector3d v_tool_S = R_SO * (in.X_BO.rotation().transpose() * v_tool_B);
+  const Eigen::Vector3d v_rel_S = R_SO * in.v_OI_O - v_tool_S;
+  const Eigen::Vector2d error = in.X_ST.translation().head<2>();
+  out.task.f.head<2>() = attractor_accel<2>(error, v_rel_S.head<2>(), p.attractor);
+  out.task.metric(kX) = p.weight;
+  out.task.metric(kY) = p.weight;
+  out.valid = true;
+  return out;
+}
+
+PrismPlaneGeometry prism_plane_geometry(const geometry::RigidTransform& X_BI, const Eigen::Vector3d& p_IP,
+                                        const Eigen::Vector3d& p_B_station, double min_horizontal_distance) {
+  PrismPlaneGeometry g;
+  const Eigen::Matrix3d& R_BI = X_BI.rotation();
+  const Eigen::Vector3d r = R_BI * p_IP;
+  const Eigen::Vector2d to_station = (p_B_station - X_BI.translation()).head<2>();
+  g.lever_horizontal = r.head<2>().norm();
+  const double distance = to_station.norm();
+  if (!(distance >= min_horizontal_distance && g.lever_horizontal >= min_horizontal_distance)) {
+    return g;
+  }
+  const Eigen::Vector2d u = to_station / distance;
+  // n = normalize(e_z x (p_BI - p_B_station)) = -(e_z x u).
+  const Eigen::Vector3d n(u.y(), -u.x(), 0.0);
+  g.d = n.dot(r);
+  g.jacobian = n.dot(R_BI * Eigen::Vector3d::UnitZ().cross(p_IP));
+  g.phi = std::atan2(u.x() * r.y() - u.y() * r.x(), u.x() * r.x() + u.y() * r.y());
+  g.valid = true;
+  return g;
+}
+
+PolicyValue prism_tracking(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
+                           const PrismTrackingParams& p) {
+  PolicyValue out;
+  out.R_XC = in.X_OI.rotation().transpose();
+  const PrismPlaneGeometry g =
+      prism_plane_geometry(in.X_BO * in.X_OI, extrinsics.p_IP, in.p_B_station, p.min_horizontal_distance);
+  if (!g.valid) {
+    return out;
+  }
+  const double yaw_rate = in.w_OI_I.z();
+  const double j_switch = g.lever_horizontal * std::cos(p.plane_max_angle);
+  if (std::abs(g.phi) <= p.plane_max_angle && std::abs(g.jacobian) >= 0.5 * j_switch) {
+    // P-6 in one dimension: (J^2 w)^-1 J w f_d = f_d / J.
+    const double f_d = attractor_accel(-g.d, g.jacobian * yaw_rate, p.plane);
+    out.task.f(kYaw) = f_d / g.jacobian;
+    out.task.metric(kYaw) = p.weight * g.jacobian * g.jacobian;
+  } else {
+    out.task.f(kYaw) = attractor_accel(-g.phi, yaw_rate, p.fallback);
+    out.task.metric(kYaw) = p.weight * j_switch * j_switch;
+  }
+  out.valid = true;
+  return out;
+}
+
+}  // namespace plumbline::rmp

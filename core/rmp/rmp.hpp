@@ -1,0 +1,212 @@
+#pragma once
+// Riemannian Motion Policies: the policy value, its pull-back and the metric-weighted sum (SPEC 4).
+//
+// A policy on a task manifold of dimension M is a pair (f, A): a desired acceleration f in R^M and a
+// positive semi-definite metric A that says how much each task direction matters [1]. With J the
+// Jacobian from the configuration space (dimension N) to the task space, the paper pulls each policy back
+// and then sums [2, Eq. 6-7]:
+//   pull(f, A) = ((J^T A J)^+ J^T A f,  J^T A J)                                            (P-6)
+//   sum_i (f_i, A_i) = ((sum_i A_i)^+ sum_i A_i f_i,  sum_i A_i)                          (P-7)
+// Since (J^T A J)(J^T A J)^+ J^T A f = J^T A f (J^T A f lies in the range of J^T A J), the pseudo-inverse
+// of the pull-back cancels inside the sum. So the natural form used here accumulates
+//   b = sum_i J_i^T A_i f_i,   M = sum_i J_i^T A_i J_i
+// and resolves once at the root: a = M^+ b. It is exact, needs no per-policy pseudo-inverse, and
+// RmpAccumulator does it in fixed-size storage (the 200 Hz loop never allocates).
+//
+// The root solve (resolve()): M is symmetric positive semi-definite and usually rank-deficient (no policy
+// has a roll or pitch metric, and one policy alone constrains only its own axes). A plain LDLT solve of a
+// singular M would add arbitrary null-space motion, so:
+//   1. if max diag(M) <= min_metric, the metric is (near) zero: a = 0 and `degenerate` is set, never NaN;
+//   2. otherwise a Cholesky factorization with complete pivoting, P M P^T = R^T R, stopped at the first
+//      pivot below rank_tolerance * max diag(M): its row count r is the rank (PivotedCholesky);
+//   3. r = N: a = M^-1 b by two triangular solves; r < N: with the full-rank factor G = P^T R^T
+//      (M = G G^T), the minimum-norm solution a = G (G^T G)^-2 G^T b, which is exactly M^+ b: zero
+//      acceleration along every direction no policy has a metric in.
+// literal_rmp.hpp keeps the paper's literal form (P-6 then P-7 with explicit pseudo-inverses) as the
+// reference the tests compare this with.
+//
+// [1] N. Ratliff, J. Issac, D. Kappler, S. Birchfield, D. Fox, "Riemannian Motion Policies", 2018.
+// [2] Lanegger, Pantic et al., "Chasing Millimeters", Eq. rmp_map (P-6) and rmp_sum (P-7).
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cassert>
+#include <cmath>
+#include <utility>
+
+namespace plumbline::rmp {
+
+template <int N>
+using Vector = Eigen::Matrix<double, N, 1>;
+template <int N>
+using Matrix = Eigen::Matrix<double, N, N>;
+
+/// A policy value on a space of dimension N: acceleration f and metric A (symmetric PSD).
+template <int N>
+struct Rmp {
+  Vector<N> f = Vector<N>::Zero();
+  Matrix<N> A = Matrix<N>::Zero();
+};
+
+/// A policy value with a diagonal metric (the paper's "non-directional diagonal matrix where individual
+/// axes can be weighted"): metric = diag(A), every entry >= 0.
+template <int N>
+struct DiagonalRmp {
+  Vector<N> f = Vector<N>::Zero();
+  Vector<N> metric = Vector<N>::Zero();
+
+  Rmp<N> full() const { return {f, metric.asDiagonal().toDenseMatrix()}; }
+};
+
+/// Thresholds of the root solve (dimensionless ratios and metric units).
+struct ResolveTolerances {
+  /// Below this max diag(M) the summed metric counts as zero: no policy is active. Default 1e-12: far
+  /// below any configured weight (order 1) times the spring-loading decay the safety case allows.
+  double min_metric = 1e-12;
+  /// Pivots below this fraction of max diag(M) are rank deficiency, not a constraint. Default 1e-10:
+  /// above the rounding noise of a pull-back through rotations (about 1e-16) by six orders, below the
+  /// smallest weight ratio a configuration would use by as many.
+  double rank_tolerance = 1e-10;
+};
+
+/// The resolved acceleration and metric at the root.
+template <int N>
+struct Resolution {
+  Vector<N> accel = Vector<N>::Zero();
+  Matrix<N> metric = Matrix<N>::Zero();
+  int rank = 0;
+  bool degenerate = true;  ///< the summed metric was (near) zero; accel is then zero
+};
+
+/// Cholesky factorization with complete (diagonal) pivoting of a symmetric PSD matrix, stopped at the
+/// first pivot at or below `tolerance` (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed.,
+/// section 10.3): M(perm, perm) = R^T R + E with R upper trapezoidal (rank x N) and E the discarded Schur
+/// complement, whose diagonal is below the tolerance. Right-looking, so every pivot is the largest
+/// remaining Schur-complement diagonal: pivots are non-increasing and the rank is revealed. (Eigen's LDLT
+/// pivots on the original diagonal and is not rank-revealing for a singular M, so it cannot be used here.)
+template <int N>
+struct PivotedCholesky {
+  Matrix<N> R = Matrix<N>::Zero();  ///< rows [0, rank) hold the factor, in permuted column order
+  Eigen::Matrix<int, N, 1> perm = Eigen::Matrix<int, N, 1>::LinSpaced(N, 0, N - 1);
+  int rank = 0;
+
+  PivotedCholesky(const Matrix<N>& M, double tolerance) {
+    Matrix<N> W = M;
+    for (int k = 0; k < N; ++k) {
+      int q = k;
+      W.diagonal().tail(N - k).maxCoeff(&q);
+      q += k;
+      if (!(W(q, q) > tolerance)) {
+        break;
+      }
+      if (q != k) {
+        W.row(k).swap(W.row(q));
+        W.col(k).swap(W.col(q));
+        R.col(k).head(k).swap(R.col(q).head(k));  // the rows already factored follow the permutation
+        std::swap(perm(k), perm(q));
+      }
+      const double pivot = std::sqrt(W(k, k));
+      const int rest = N - k - 1;
+      R(k, k) = pivot;
+      R.row(k).tail(rest) = W.row(k).tail(rest) / pivot;
+      W.bottomRightCorner(rest, rest).noalias() -= R.row(k).tail(rest).transpose() * R.row(k).tail(rest);
+      rank = k + 1;
+    }
+  }
+};
+
+/// The minimum-norm solution of M a = b for symmetric PSD M (a = M^+ b), see the header comment.
+template <int N>
+Resolution<N> resolve(const Vector<N>& b, const Matrix<N>& M, const ResolveTolerances& tol = {}) {
+  Resolution<N> r;
+  r.metric = M;
+  const double scale = M.diagonal().maxCoeff();
+  if (!(scale > tol.min_metric)) {  // also catches NaN in M
+    return r;
+  }
+  const PivotedCholesky<N> chol(M, tol.rank_tolerance * scale);
+  r.rank = chol.rank;
+  r.degenerate = false;
+  Vector<N> b_p;
+  for (int i = 0; i < N; ++i) b_p(i) = b(chol.perm(i));
+  Vector<N> x_p;
+  if (chol.rank == N) {  // M_p = R^T R
+    x_p = chol.R.template triangularView<Eigen::Upper>().transpose().solve(b_p);
+    chol.R.template triangularView<Eigen::Upper>().solveInPlace(x_p);
+  } else {  // M_p = G G^T with G = R^T full column rank: M_p^+ = R^T (R R^T)^-2 R
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, N, 0, N, N>;
+    using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
+    using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+    const Rows R = chol.R.topRows(chol.rank);
+    const Square H = R * R.transpose();
+    const Eigen::LLT<Square> llt(H);
+    Column y = R * b_p;
+    llt.solveInPlace(y);
+    llt.solveInPlace(y);
+    x_p.noalias() = R.transpose() * y;
+  }
+  for (int i = 0; i < N; ++i) r.accel(chol.perm(i)) = x_p(i);
+  return r;
+}
+
+/// The natural-form sum on a configuration space of dimension N: accumulates J^T A f and J^T A J of
+/// each policy, resolves once. Fixed-size; no allocation.
+template <int N>
+class RmpAccumulator {
+ public:
+  void clear() {
+    b_.setZero();
+    M_.setZero();
+  }
+
+  /// Adds a policy given in the configuration space itself (J = I).
+  void add(const Rmp<N>& rmp) {
+    b_.noalias() += rmp.A * rmp.f;
+    M_ += rmp.A;
+  }
+
+  /// Adds a policy on a task space of dimension K through the Jacobian J (K x N): P-6 without its
+  /// pseudo-inverse, which cancels in the sum.
+  template <int K>
+  void add(const Rmp<K>& rmp, const Eigen::Matrix<double, K, N>& J) {
+    const Eigen::Matrix<double, N, K> JtA = J.transpose() * rmp.A;
+    b_.noalias() += JtA * rmp.f;
+    M_.noalias() += JtA * J;
+  }
+
+  /// Adds a diagonal-metric policy through J: sum over the weighted axes k of a_k j_k^T j_k, with j_k
+  /// the k-th row of J (axes with zero metric cost nothing).
+  template <int K>
+  void add(const DiagonalRmp<K>& rmp, const Eigen::Matrix<double, K, N>& J) {
+    for (int k = 0; k < K; ++k) {
+      const double a = rmp.metric(k);
+      assert(a >= 0.0 && "a metric is positive semi-definite");
+      if (a == 0.0) {
+        continue;
+      }
+      const auto row = J.row(k);
+      b_.noalias() += (a * rmp.f(k)) * row.transpose();
+      M_.noalias() += a * (row.transpose() * row);
+    }
+  }
+
+  const Vector<N>& weighted_force() const { return b_; }  ///< sum J^T A f
+  const Matrix<N>& metric() const { return M_; }          ///< sum J^T A J
+
+  Resolution<N> resolve(const ResolveTolerances& tol = {}) const { return rmp::resolve<N>(b_, M_, tol); }
+
+ private:
+  Vector<N> b_ = Vector<N>::Zero();
+  Matrix<N> M_ = Matrix<N>::Zero();
+};
+
+/// P-6 in natural form for a single policy: (J^T A J)^+ J^T A f and J^T A J.
+template <int K, int N>
+Rmp<N> pull_back(const Rmp<K>& rmp, const Eigen::Matrix<double, K, N>& J, const ResolveTolerances& tol = {}) {
+  RmpAccumulator<N> acc;
+  acc.add(rmp, J);
+  const Resolution<N> r = acc.resolve(tol);
+  return {r.accel, r.metric};
+}
+
+}  // namespace plumbline::rmp
