@@ -1,0 +1,105 @@
+#include "service/api/service_config.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "config/json_fields.hpp"
+
+namespace plumbline::service {
+
+using config::JsonFields;
+
+namespace {
+
+std::size_t positive_size(const JsonFields& f, const std::string& key, std::size_t fallback) {
+  const long long v = f.integer(key, static_cast<long long>(fallback));
+  if (v <= 0) f.fail(key, "must be a positive integer");
+  return static_cast<std::size_t>(v);
+}
+
+double positive_number(const JsonFields& f, const std::string& key, double fallback) {
+  const double v = f.number(key, fallback);
+  if (!(v > 0.0)) f.fail(key, "must be positive");
+  return v;
+}
+
+ServiceLimits read_limits(const JsonFields& f) {
+  ServiceLimits d;
+  ServiceLimits l;
+  l.max_http_body_bytes = positive_size(f, "max_http_body_bytes", d.max_http_body_bytes);
+  l.max_ws_message_bytes = positive_size(f, "max_ws_message_bytes", d.max_ws_message_bytes);
+  l.max_clients = positive_size(f, "max_clients", d.max_clients);
+  l.requests_per_second = positive_number(f, "requests_per_second", d.requests_per_second);
+  l.request_burst = positive_number(f, "request_burst", d.request_burst);
+  if (l.request_burst < 1.0) f.fail("request_burst", "must be at least 1 (one request)");
+  l.idle_timeout_s = positive_number(f, "idle_timeout_s", d.idle_timeout_s);
+  l.max_queued_events = positive_size(f, "max_queued_events", d.max_queued_events);
+  l.max_queued_replies = positive_size(f, "max_queued_replies", d.max_queued_replies);
+  l.max_stream_rate_hz = positive_number(f, "max_stream_rate_hz", d.max_stream_rate_hz);
+  return l;
+}
+
+std::vector<TokenConfig> read_tokens(const JsonFields& auth, const nlohmann::json& json) {
+  const std::string key = "tokens";
+  if (!json.contains(key) || !json.at(key).is_array()) auth.fail(key, "expected an array of {role, token}");
+  std::vector<TokenConfig> tokens;
+  std::set<std::string> seen;
+  const nlohmann::json& list = json.at(key);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = auth.path_of(key) + "[" + std::to_string(i) + "]";
+    const JsonFields entry(list[i], auth.file(), path);
+    TokenConfig t;
+    const std::string role = entry.string("role");
+    const auto parsed = role_from_name(role);
+    if (!parsed) entry.fail("role", "'" + role + "' is not a role (viewer, surveyor, operator)");
+    t.role = *parsed;
+    // The token's value stays out of every message below.
+    if (!entry.has("token") || !list[i].at("token").is_string()) entry.fail("token", "expected a string");
+    t.token = list[i].at("token").get<std::string>();
+    if (t.token.size() < kMinTokenLength) {
+      entry.fail("token", "must have at least " + std::to_string(kMinTokenLength) + " characters");
+    }
+    if (!seen.insert(t.token).second) entry.fail("token", "the same token is listed twice");
+    tokens.push_back(std::move(t));
+  }
+  if (tokens.empty()) auth.fail(key, "at least one token is needed, or no one can use the service");
+  return tokens;
+}
+
+}  // namespace
+
+ServiceConfig service_config_from_json(const nlohmann::json& json, const std::string& file) {
+  const JsonFields top(json, file);
+  ServiceConfig c;
+  if (top.has("listen")) {
+    const JsonFields listen = top.object("listen");
+    c.listen.address = listen.string("address", c.listen.address);
+    const long long port = listen.integer("port", c.listen.port);
+    if (port < 0 || port > 65535) listen.fail("port", "must be 0..65535");
+    c.listen.port = static_cast<int>(port);
+  }
+  const JsonFields auth = top.object("auth");
+  c.tokens = read_tokens(auth, json.at("auth"));
+  c.data_dir = top.string("data_dir");
+  if (c.data_dir.empty()) top.fail("data_dir", "must not be empty");
+  c.web_root = top.string("web_root", c.web_root);
+  if (top.has("allowed_origins")) {
+    const nlohmann::json& origins = json.at("allowed_origins");
+    if (!origins.is_array()) top.fail("allowed_origins", "expected an array of strings");
+    for (std::size_t i = 0; i < origins.size(); ++i) {
+      if (!origins[i].is_string()) top.fail("allowed_origins[" + std::to_string(i) + "]", "expected a string");
+      c.allowed_origins.push_back(origins[i].get<std::string>());
+    }
+  }
+  const long long threads = top.integer("io_threads", c.io_threads);
+  if (threads < 1 || threads > 64) top.fail("io_threads", "must be 1..64");
+  c.io_threads = static_cast<int>(threads);
+  if (top.has("limits")) c.limits = read_limits(top.object("limits"));
+  return c;
+}
+
+ServiceConfig load_service_config(const std::string& file) {
+  return service_config_from_json(JsonFields::parse_file(file), file);
+}
+
+}  // namespace plumbline::service
