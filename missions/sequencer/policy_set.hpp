@@ -1,28 +1,17 @@
 #pragma once
-// The five navigation policies of SPEC 4 by name, and a set of them switched on. The sequencer decides
-// which are on in each phase; the operator may force any of them off (never on).
+// The set of navigation policies a phase switches on (ids and names from core/rmp/policy_id.hpp, the
+// names of SPEC 8). The sequencer decides which are on in each phase; the operator may force any of them
+// off (never on).
 
-#include <array>
-#include <bitset>
-#include <optional>
-#include <string_view>
+#include <initializer_list>
+
+#include "core/rmp/policy_id.hpp"
 
 namespace plumbline::missions {
 
-enum class PolicyId { kEeNavigation = 0, kSpringLoading, kDepthServoing, kEeFollowing, kPrismTracking };
-
-inline constexpr std::size_t kPolicyCount = 5;
-inline constexpr std::array<std::string_view, kPolicyCount> kPolicyNames = {
-    "ee_navigation", "spring_loading", "depth_servoing", "ee_following", "prism_tracking"};
-
-inline std::string_view policy_name(PolicyId id) { return kPolicyNames[static_cast<std::size_t>(id)]; }
-
-inline std::optional<PolicyId> policy_from_name(std::string_view name) {
-  for (std::size_t i = 0; i < kPolicyCount; ++i) {
-    if (kPolicyNames[i] == name) return static_cast<PolicyId>(i);
-  }
-  return std::nullopt;
-}
+using rmp::PolicyId;
+using rmp::policy_from_name;
+inline std::string_view policy_name(PolicyId id) { return rmp::name_of(id); }
 
 class PolicySet {
  public:
@@ -30,17 +19,19 @@ class PolicySet {
   PolicySet(std::initializer_list<PolicyId> ids) {
     for (const PolicyId id : ids) set(id, true);
   }
-  bool on(PolicyId id) const { return bits_.test(static_cast<std::size_t>(id)); }
-  void set(PolicyId id, bool enabled) { bits_.set(static_cast<std::size_t>(id), enabled); }
+  bool on(PolicyId id) const { return mask_[static_cast<std::size_t>(rmp::index_of(id))]; }
+  void set(PolicyId id, bool enabled) { mask_[static_cast<std::size_t>(rmp::index_of(id))] = enabled; }
   PolicySet without(const PolicySet& off) const {
     PolicySet s;
-    s.bits_ = bits_ & ~off.bits_;
+    for (std::size_t i = 0; i < mask_.size(); ++i) s.mask_[i] = mask_[i] && !off.mask_[i];
     return s;
   }
+  /// The mask the navigation cycle takes.
+  const rmp::PolicyMask& mask() const { return mask_; }
   bool operator==(const PolicySet&) const = default;
 
  private:
-  std::bitset<kPolicyCount> bits_;
+  rmp::PolicyMask mask_ = rmp::kAllPoliciesOff;
 };
 
 }  // namespace plumbline::missions
