@@ -83,37 +83,70 @@ struct Resolution {
 /// section 10.3): M(perm, perm) = R^T R + E with R upper trapezoidal (rank x N) and E the discarded Schur
 /// complement, whose diagonal is below the tolerance. Right-looking, so every pivot is the largest
 /// remaining Schur-complement diagonal: pivots are non-increasing and the rank is revealed. (Eigen's LDLT
-/// pivots on the original diagonal and is not rank-revealing for a singular M, so it cannot be used here.)
+/// pivots on the original diagonal and is not rank-revealing for a singular M, so it cannot be used here;
+/// Eigen's rank-revealing decompositions cost several times the whole control cycle.) Plain loops over
+/// the fixed size N: at N = 3 or 6 they beat Eigen's dynamic-block kernels severalfold.
 template <int N>
 struct PivotedCholesky {
   Matrix<N> R = Matrix<N>::Zero();  ///< rows [0, rank) hold the factor, in permuted column order
-  Eigen::Matrix<int, N, 1> perm = Eigen::Matrix<int, N, 1>::LinSpaced(N, 0, N - 1);
+  Eigen::Matrix<int, N, 1> perm;
   int rank = 0;
 
   PivotedCholesky(const Matrix<N>& M, double tolerance) {
-    Matrix<N> W = M;
+    Matrix<N> W = M;  // its trailing block holds the Schur complement
+    for (int i = 0; i < N; ++i) perm(i) = i;
     for (int k = 0; k < N; ++k) {
       int q = k;
-      W.diagonal().tail(N - k).maxCoeff(&q);
-      q += k;
-      if (!(W(q, q) > tolerance)) {
-        break;
+      for (int i = k + 1; i < N; ++i) {
+        if (W(i, i) > W(q, q)) q = i;
       }
-      if (q != k) {
-        W.row(k).swap(W.row(q));
-        W.col(k).swap(W.col(q));
-        R.col(k).head(k).swap(R.col(q).head(k));  // the rows already factored follow the permutation
+      if (!(W(q, q) > tolerance)) {
+        return;
+      }
+      if (q != k) {  // symmetric swap of k and q in the trailing block, and in R's finished rows
+        for (int i = 0; i < N; ++i) std::swap(W(k, i), W(q, i));
+        for (int i = 0; i < N; ++i) std::swap(W(i, k), W(i, q));
+        for (int i = 0; i < k; ++i) std::swap(R(i, k), R(i, q));
         std::swap(perm(k), perm(q));
       }
       const double pivot = std::sqrt(W(k, k));
-      const int rest = N - k - 1;
       R(k, k) = pivot;
-      R.row(k).tail(rest) = W.row(k).tail(rest) / pivot;
-      W.bottomRightCorner(rest, rest).noalias() -= R.row(k).tail(rest).transpose() * R.row(k).tail(rest);
+      for (int j = k + 1; j < N; ++j) R(k, j) = W(k, j) / pivot;
+      for (int i = k + 1; i < N; ++i) {
+        for (int j = k + 1; j < N; ++j) W(i, j) -= R(k, i) * R(k, j);
+      }
       rank = k + 1;
     }
   }
 };
+
+namespace detail {
+
+/// Solves S y = c in place for the leading n x n block of a symmetric positive definite S (Cholesky,
+/// lower factor overwriting S's lower triangle).
+template <int N>
+void cholesky_solve_in_place(Matrix<N>& S, int n, Vector<N>& y) {
+  for (int j = 0; j < n; ++j) {
+    double d = S(j, j);
+    for (int k = 0; k < j; ++k) d -= S(j, k) * S(j, k);
+    S(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < n; ++i) {
+      double v = S(i, j);
+      for (int k = 0; k < j; ++k) v -= S(i, k) * S(j, k);
+      S(i, j) = v / S(j, j);
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L z = y
+    for (int k = 0; k < i; ++k) y(i) -= S(i, k) * y(k);
+    y(i) /= S(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T y = z
+    for (int k = i + 1; k < n; ++k) y(i) -= S(k, i) * y(k);
+    y(i) /= S(i, i);
+  }
+}
+
+}  // namespace detail
 
 /// The minimum-norm solution of M a = b for symmetric PSD M (a = M^+ b), see the header comment.
 template <int N>
@@ -125,25 +158,41 @@ Resolution<N> resolve(const Vector<N>& b, const Matrix<N>& M, const ResolveToler
     return r;
   }
   const PivotedCholesky<N> chol(M, tol.rank_tolerance * scale);
-  r.rank = chol.rank;
+  const Matrix<N>& R = chol.R;
+  const int n = chol.rank;
+  r.rank = n;
   r.degenerate = false;
   Vector<N> b_p;
   for (int i = 0; i < N; ++i) b_p(i) = b(chol.perm(i));
-  Vector<N> x_p;
-  if (chol.rank == N) {  // M_p = R^T R
-    x_p = chol.R.template triangularView<Eigen::Upper>().transpose().solve(b_p);
-    chol.R.template triangularView<Eigen::Upper>().solveInPlace(x_p);
-  } else {  // M_p = G G^T with G = R^T full column rank: M_p^+ = R^T (R R^T)^-2 R
-    using Rows = Eigen::Matrix<double, Eigen::Dynamic, N, 0, N, N>;
-    using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
-    using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
-    const Rows R = chol.R.topRows(chol.rank);
-    const Square H = R * R.transpose();
-    const Eigen::LLT<Square> llt(H);
-    Column y = R * b_p;
-    llt.solveInPlace(y);
-    llt.solveInPlace(y);
-    x_p.noalias() = R.transpose() * y;
+  Vector<N> x_p = Vector<N>::Zero();
+  if (n == N) {  // M_p = R^T R: R^T z = b, then R x = z
+    for (int i = 0; i < N; ++i) {
+      double v = b_p(i);
+      for (int k = 0; k < i; ++k) v -= R(k, i) * x_p(k);
+      x_p(i) = v / R(i, i);
+    }
+    for (int i = N - 1; i >= 0; --i) {
+      double v = x_p(i);
+      for (int k = i + 1; k < N; ++k) v -= R(i, k) * x_p(k);
+      x_p(i) = v / R(i, i);
+    }
+  } else {  // M_p = G G^T with G = R^T of full column rank: M_p^+ = R^T (R R^T)^-2 R
+    Matrix<N> H = Matrix<N>::Zero();
+    Vector<N> y = Vector<N>::Zero();
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        double h = 0.0;
+        for (int k = i; k < N; ++k) h += R(i, k) * R(j, k);  // R is upper trapezoidal: R(i, k) = 0 for k < i
+        H(i, j) = h;
+      }
+      for (int k = i; k < N; ++k) y(i) += R(i, k) * b_p(k);
+    }
+    Matrix<N> H2 = H;
+    detail::cholesky_solve_in_place<N>(H, n, y);
+    detail::cholesky_solve_in_place<N>(H2, n, y);
+    for (int i = 0; i < n; ++i) {
+      for (int k = i; k < N; ++k) x_p(k) += R(i, k) * y(i);
+    }
   }
   for (int i = 0; i < N; ++i) r.accel(chol.perm(i)) = x_p(i);
   return r;

@@ -1,0 +1,89 @@
+#include "core/control/base_reference_integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/geometry/so3.hpp"
+
+namespace plumbline::control {
+namespace {
+
+Eigen::Vector3d clip_norm(const Eigen::Vector3d& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
+}
+
+// The acceleration that brings velocity v to rest in one step, within the limit.
+Eigen::Vector3d braking(const Eigen::Vector3d& v, double dt, double limit) { return clip_norm(-v / dt, limit); }
+
+}  // namespace
+
+void BaseReferenceIntegrator::reset(const geometry::RigidTransform& X_OI, const Eigen::Vector3d& v_OI_O,
+                                    const Eigen::Vector3d& w_OI_I) {
+  reference_.X_OI = X_OI;
+  reference_.v_OI_O = clip_norm(v_OI_O, limits_.max_linear_velocity);
+  w_O_ = clip_norm(X_OI.rotation() * w_OI_I, limits_.max_angular_velocity);
+  reference_.w_OI_I = X_OI.rotation().transpose() * w_O_;
+  reference_.a_OI_O.setZero();
+  reference_.alpha_OI_I.setZero();
+  initialized_ = true;
+}
+
+const BaseReference& BaseReferenceIntegrator::step(TimeNs t_ns, const Eigen::Matrix<double, 6, 1>& accel_O,
+                                                   bool linear_degenerate, bool angular_degenerate, const geometry::RigidTransform& X_OI,
+                                                   const Eigen::Vector3d& v_OI_O, const Eigen::Vector3d& w_OI_I,
+                                                   double dt) {
+  if (!initialized_) {
+    reset(X_OI, v_OI_O, w_OI_I);
+  }
+  reference_.t_ns = t_ns;
+  if (!(dt > 0.0)) {
+    return reference_;
+  }
+  const Eigen::Vector3d a = linear_degenerate ? braking(reference_.v_OI_O, dt, limits_.max_linear_accel)
+                                               : clip_norm(accel_O.head<3>(), limits_.max_linear_accel);
+  const Eigen::Vector3d alpha = angular_degenerate ? braking(w_O_, dt, limits_.max_angular_accel)
+                                                   : clip_norm(accel_O.tail<3>(), limits_.max_angular_accel);
+  reference_.v_OI_O = clip_norm(reference_.v_OI_O + a * dt, limits_.max_linear_velocity);
+  w_O_ = clip_norm(w_O_ + alpha * dt, limits_.max_angular_velocity);
+  reference_.X_OI.set_translation(reference_.X_OI.translation() + reference_.v_OI_O * dt);
+  reference_.X_OI.set_rotation(geometry::exp_so3(w_O_ * dt) * reference_.X_OI.rotation());
+  hold_within_lead(X_OI, v_OI_O, X_OI.rotation() * w_OI_I);
+  const Eigen::Matrix3d R_IO = reference_.X_OI.rotation().transpose();
+  reference_.w_OI_I = R_IO * w_O_;
+  reference_.a_OI_O = a;
+  reference_.alpha_OI_I = R_IO * alpha;
+  return reference_;
+}
+
+void BaseReferenceIntegrator::hold_within_lead(const geometry::RigidTransform& X_OI, const Eigen::Vector3d& v_OI_O,
+                                               const Eigen::Vector3d& w_OI_O) {
+  Eigen::Vector3d lead = reference_.X_OI.translation() - X_OI.translation();
+  Eigen::Vector3d& v = reference_.v_OI_O;
+  const double horizontal = lead.head<2>().norm();
+  if (horizontal > limits_.max_horizontal_lead) {
+    const Eigen::Vector2d out = lead.head<2>() / horizontal;
+    lead.head<2>() = out * limits_.max_horizontal_lead;
+    const double outward = (v.head<2>() - v_OI_O.head<2>()).dot(out);
+    if (outward > 0.0) v.head<2>() -= outward * out;
+  }
+  if (std::abs(lead.z()) > limits_.max_vertical_lead) {
+    const double out = lead.z() > 0.0 ? 1.0 : -1.0;
+    lead.z() = out * limits_.max_vertical_lead;
+    const double outward = (v.z() - v_OI_O.z()) * out;
+    if (outward > 0.0) v.z() -= outward * out;
+  }
+  reference_.X_OI.set_translation(X_OI.translation() + lead);
+
+  // Rotation lead, measured in O: R_ref = Exp(phi) R_est.
+  const Eigen::Vector3d phi = geometry::log_so3(reference_.X_OI.rotation() * X_OI.rotation().transpose());
+  const double angle = phi.norm();
+  if (angle > limits_.max_angle_lead) {
+    const Eigen::Vector3d axis = phi / angle;
+    reference_.X_OI.set_rotation(geometry::exp_so3(axis * limits_.max_angle_lead) * X_OI.rotation());
+    const double outward = (w_O_ - w_OI_O).dot(axis);
+    if (outward > 0.0) w_O_ -= outward * axis;
+  }
+}
+
+}  // namespace plumbline::control

@@ -1,0 +1,53 @@
+#include "core/control/end_effector_integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plumbline::control {
+namespace {
+
+Eigen::Vector2d clip_norm(const Eigen::Vector2d& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? Eigen::Vector2d(v * (limit / n)) : v;
+}
+
+double clip(double x, double limit) { return std::clamp(x, -limit, limit); }
+
+}  // namespace
+
+EndEffectorIntegrator::EndEffectorIntegrator(const EndEffectorLimits& limits, const OmniWheelGeometry& wheels)
+    : limits_(limits), wheels_(wheels), kinematics_(wheels) {}
+
+EndEffectorIntegrator::Output EndEffectorIntegrator::step(const Eigen::Vector3d& accel_B, bool degenerate,
+                                                          const Eigen::Matrix3d& R_BT, double dt) {
+  if (dt > 0.0) {
+    Eigen::Vector2d a;
+    double alpha;
+    if (degenerate) {
+      a = clip_norm(-velocity_B_.head<2>() / dt, limits_.max_accel);
+      alpha = clip(-velocity_B_.z() / dt, limits_.max_accel / wheels_.mount_radius);
+    } else {
+      a = clip_norm(accel_B.head<2>(), limits_.max_accel);
+      alpha = clip(accel_B.z(), limits_.max_accel / wheels_.mount_radius);
+    }
+    velocity_B_.head<2>() = clip_norm(velocity_B_.head<2>() + a * dt, limits_.max_speed);
+    velocity_B_.z() = clip(velocity_B_.z() + alpha * dt, limits_.max_yaw_rate);
+  }
+  Output out;
+  const Eigen::Matrix3d R_TB = R_BT.transpose();
+  const Eigen::Vector3d v_T = R_TB * Eigen::Vector3d(velocity_B_.x(), velocity_B_.y(), 0.0);
+  const double w_T = (R_TB * Eigen::Vector3d(0.0, 0.0, velocity_B_.z())).z();
+  out.twist_T = Eigen::Vector3d(v_T.x(), v_T.y(), w_T);
+  out.omega = kinematics_.inverse(out.twist_T);
+  const double fastest = out.omega.cwiseAbs().maxCoeff();
+  if (fastest > wheels_.max_wheel_speed) {
+    const double scale = wheels_.max_wheel_speed / fastest;
+    out.omega *= scale;
+    out.twist_T *= scale;
+    velocity_B_ *= scale;
+    out.wheel_limited = true;
+  }
+  return out;
+}
+
+}  // namespace plumbline::control

@@ -1,0 +1,3 @@
+plumbline_test(NAME control_tests LABEL unit
+  SOURCES omni_wheel_kinematics_test.cpp integrators_test.cpp navigation_cycle_test.cpp
+  DEPS plumbline::core_control plumbline_test_support)
