@@ -1,3 +1,7 @@
 plumbline_test(NAME config_tests LABEL unit
   SOURCES robot_config_test.cpp
   DEPS plumbline::plumbline_config)
+
+plumbline_test(NAME policies_config_tests LABEL unit
+  SOURCES policies_config_test.cpp
+  DEPS plumbline::plumbline_config)
