@@ -75,8 +75,13 @@ void BaseReferenceIntegrator::hold_within_lead(const geometry::RigidTransform& X
   }
   reference_.X_OI.set_translation(X_OI.translation() + lead);
 
-  // Rotation lead, measured in O: R_ref = Exp(phi) R_est.
-  const Eigen::Vector3d phi = geometry::log_so3(reference_.X_OI.rotation() * X_OI.rotation().transpose());
+  // Rotation lead, measured in O: R_ref = Exp(phi) R_est. The trace gives cos |phi| cheaply; the
+  // logarithm is only needed at the limit.
+  const Eigen::Matrix3d R_lead = reference_.X_OI.rotation() * X_OI.rotation().transpose();
+  if (0.5 * (R_lead.trace() - 1.0) >= std::cos(limits_.max_angle_lead)) {
+    return;
+  }
+  const Eigen::Vector3d phi = geometry::log_so3(R_lead);
   const double angle = phi.norm();
   if (angle > limits_.max_angle_lead) {
     const Eigen::Vector3d axis = phi / angle;

@@ -21,11 +21,14 @@ Eigen::Matrix<double, 6, 6> base_jacobian(const Eigen::Matrix3d& R_XO) {
 }
 
 Eigen::Matrix<double, 6, 3> end_effector_jacobian() {
-  Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
-  J(kX, 0) = 1.0;
-  J(kY, 1) = 1.0;
-  J(kYaw, 2) = 1.0;
-  return J;
+  static const Eigen::Matrix<double, 6, 3> kJ = [] {
+    Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
+    J(kX, 0) = 1.0;
+    J(kY, 1) = 1.0;
+    J(kYaw, 2) = 1.0;
+    return J;
+  }();
+  return kJ;
 }
 
 PolicyValue ee_navigation(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,

@@ -21,7 +21,8 @@
 //      pivot below rank_tolerance * max diag(M): its row count r is the rank (PivotedCholesky);
 //   3. r = N: a = M^-1 b by two triangular solves; r < N: with the full-rank factor G = P^T R^T
 //      (M = G G^T), the minimum-norm solution a = G (G^T G)^-2 G^T b, which is exactly M^+ b: zero
-//      acceleration along every direction no policy has a metric in.
+//      acceleration along every direction no policy has a metric in. As b lies in M's range (b = sum
+//      J_i^T A_i f_i), (G^T G)^-1 G^T b is found by one triangular solve with the leading block of R.
 // literal_rmp.hpp keeps the paper's literal form (P-6 then P-7 with explicit pseudo-inverses) as the
 // reference the tests compare this with.
 //
@@ -176,20 +177,25 @@ Resolution<N> resolve(const Vector<N>& b, const Matrix<N>& M, const ResolveToler
       for (int k = i + 1; k < N; ++k) v -= R(i, k) * x_p(k);
       x_p(i) = v / R(i, i);
     }
-  } else {  // M_p = G G^T with G = R^T of full column rank: M_p^+ = R^T (R R^T)^-2 R
-    Matrix<N> H = Matrix<N>::Zero();
+  } else {
+    // M_p = G G^T with G = R^T of full column rank: M_p^+ = R^T (R R^T)^-2 R. Since b lies in the range
+    // of M (both are sums over the same J_i^T A_i), (R R^T)^-1 R b = z with R_11^T z = b_1 (the first
+    // `rank` rows): one triangular solve, then x = R^T (R R^T)^-1 z.
     Vector<N> y = Vector<N>::Zero();
+    for (int i = 0; i < n; ++i) {
+      double v = b_p(i);
+      for (int k = 0; k < i; ++k) v -= R(k, i) * y(k);
+      y(i) = v / R(i, i);
+    }
+    Matrix<N> H = Matrix<N>::Zero();
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j <= i; ++j) {
         double h = 0.0;
         for (int k = i; k < N; ++k) h += R(i, k) * R(j, k);  // R is upper trapezoidal: R(i, k) = 0 for k < i
         H(i, j) = h;
       }
-      for (int k = i; k < N; ++k) y(i) += R(i, k) * b_p(k);
     }
-    Matrix<N> H2 = H;
     detail::cholesky_solve_in_place<N>(H, n, y);
-    detail::cholesky_solve_in_place<N>(H2, n, y);
     for (int i = 0; i < n; ++i) {
       for (int k = i; k < N; ++k) x_p(k) += R(i, k) * y(i);
     }
@@ -206,12 +212,14 @@ class RmpAccumulator {
   void clear() {
     b_.setZero();
     M_.setZero();
+    rank_one_terms_ = 0;
   }
 
   /// Adds a policy given in the configuration space itself (J = I).
   void add(const Rmp<N>& rmp) {
     b_.noalias() += rmp.A * rmp.f;
     M_ += rmp.A;
+    rank_one_terms_ = kGeneral;
   }
 
   /// Adds a policy on a task space of dimension K through the Jacobian J (K x N): P-6 without its
@@ -221,6 +229,7 @@ class RmpAccumulator {
     const Eigen::Matrix<double, N, K> JtA = J.transpose() * rmp.A;
     b_.noalias() += JtA * rmp.f;
     M_.noalias() += JtA * J;
+    rank_one_terms_ = kGeneral;
   }
 
   /// Adds a diagonal-metric policy through J: sum over the weighted axes k of a_k j_k^T j_k, with j_k
@@ -236,17 +245,39 @@ class RmpAccumulator {
       const auto row = J.row(k);
       b_.noalias() += (a * rmp.f(k)) * row.transpose();
       M_.noalias() += a * (row.transpose() * row);
+      if (rank_one_terms_ != kGeneral) {
+        ++rank_one_terms_;
+        last_row_ = row.transpose();
+        last_f_ = rmp.f(k);
+      }
     }
   }
 
   const Vector<N>& weighted_force() const { return b_; }  ///< sum J^T A f
   const Matrix<N>& metric() const { return M_; }          ///< sum J^T A J
 
-  Resolution<N> resolve(const ResolveTolerances& tol = {}) const { return rmp::resolve<N>(b_, M_, tol); }
+  Resolution<N> resolve(const ResolveTolerances& tol = {}) const {
+    if (rank_one_terms_ == 1) {
+      // One weighted axis alone (M = a j j^T, b = a f j): M^+ b = f j / |j|^2 in closed form.
+      Resolution<N> r;
+      r.metric = M_;
+      if (M_.diagonal().maxCoeff() > tol.min_metric) {
+        r.accel = (last_f_ / last_row_.squaredNorm()) * last_row_;
+        r.rank = 1;
+        r.degenerate = false;
+      }
+      return r;
+    }
+    return rmp::resolve<N>(b_, M_, tol);
+  }
 
  private:
+  static constexpr int kGeneral = -1;
   Vector<N> b_ = Vector<N>::Zero();
   Matrix<N> M_ = Matrix<N>::Zero();
+  int rank_one_terms_ = 0;  ///< weighted axes added so far, or kGeneral after a full-metric policy
+  Vector<N> last_row_ = Vector<N>::Zero();
+  double last_f_ = 0.0;
 };
 
 /// P-6 in natural form for a single policy: (J^T A J)^+ J^T A f and J^T A J.

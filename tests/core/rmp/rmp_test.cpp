@@ -77,6 +77,23 @@ TEST(RmpSum, ASumOfOnePolicyIsThatPolicy) {
   EXPECT_EQ(r2.accel.tail<4>().norm(), 0.0);
 }
 
+TEST(RmpSum, OneWeightedAxisThroughARotationResolvesAlongItsRow) {
+  testing::Sampler s(14);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Matrix3d R = geometry::exp_so3(s.rotation_vector());
+    DiagonalRmp<3> yaw;
+    yaw.f(2) = s.normal();
+    yaw.metric(2) = s.uniform(0.1, 10.0);
+    RmpAccumulator<3> acc;
+    acc.add<3>(yaw, R);  // the closed-form single-axis case
+    const Resolution<3> fast = acc.resolve();
+    const Resolution<3> general = resolve<3>(acc.weighted_force(), acc.metric());
+    EXPECT_EQ(fast.rank, 1);
+    EXPECT_LT((fast.accel - general.accel).norm(), 1e-12 * (1.0 + general.accel.norm()));
+    EXPECT_LT((fast.accel - R.row(2).transpose() * yaw.f(2)).norm(), 1e-14);
+  }
+}
+
 TEST(RmpSum, TwoAttractorsOnOneAxisResolveToTheirWeightedMean) {
   const double w1 = 0.7;
   const double w2 = 2.9;
