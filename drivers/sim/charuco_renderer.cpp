@@ -1,0 +1,127 @@
+#include "drivers/sim/charuco_renderer.hpp"
+
+#include <stdexcept>
+#include <vector>
+
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace plumbline::drivers::sim {
+namespace {
+
+constexpr double kDrawPixelsPerMeter = 20000.0;  // 20 px/mm: the drawing's own aliasing stays far below 0.1 px
+
+}  // namespace
+
+struct CharucoRenderer::Impl {
+  ToolCameraParams params;
+  cv::RNG rng;
+  cv::Ptr<cv::aruco::Dictionary> dictionary;
+  cv::Ptr<cv::aruco::CharucoBoard> board;
+  cv::Ptr<cv::aruco::DetectorParameters> detector;
+  cv::Mat drawing;
+  cv::Matx33d H_draw_board;  // board plane (m) -> drawing pixels
+  cv::Matx33d K;
+  geometry::RigidTransform X_TQ;
+  cv::Mat image, blurred, noise;
+  int corners = 0;
+};
+
+CharucoRenderer::CharucoRenderer(const ToolCameraParams& params, Random random) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.params = params;
+  m.rng = cv::RNG(static_cast<std::uint64_t>(random.uniform() * 9.0e15) + 1);
+  m.dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+  m.board = cv::aruco::CharucoBoard::create(params.board_squares, params.board_squares,
+                                            static_cast<float>(params.square_size),
+                                            static_cast<float>(params.marker_size), m.dictionary);
+  m.detector = cv::aruco::DetectorParameters::create();
+  const int side = static_cast<int>(params.board_squares * params.square_size * kDrawPixelsPerMeter);
+  m.board->draw(cv::Size(side, side), m.drawing, 0, 1);
+
+  // Measure the drawing's layout: detect the clean drawing (with a white quiet zone) and fit a
+  // homography from the corners' board coordinates to their pixels.
+  const int pad = side / 8;
+  cv::Mat padded;
+  cv::copyMakeBorder(m.drawing, padded, pad, pad, pad, pad, cv::BORDER_CONSTANT, cv::Scalar(255));
+  std::vector<std::vector<cv::Point2f>> marker_corners;
+  std::vector<int> marker_ids;
+  cv::aruco::detectMarkers(padded, m.dictionary, marker_corners, marker_ids, m.detector);
+  std::vector<cv::Point2f> corners;
+  std::vector<int> ids;
+  if (!marker_ids.empty()) {
+    cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, padded, m.board, corners, ids);
+  }
+  if (ids.size() < 4) throw std::runtime_error("CharucoRenderer: the drawn board is not detectable (even rows?)");
+  std::vector<cv::Point2f> board_xy, pixels;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const cv::Point3f& c = m.board->chessboardCorners[ids[i]];
+    board_xy.emplace_back(c.x, c.y);
+    pixels.emplace_back(corners[i].x - pad, corners[i].y - pad);
+  }
+  m.H_draw_board = cv::Matx33d(cv::findHomography(board_xy, pixels));
+
+  // Q's axes in T: the camera (S, optical axis up) must see the drawing unmirrored.
+  const double det = m.H_draw_board(0, 0) * m.H_draw_board(1, 1) - m.H_draw_board(0, 1) * m.H_draw_board(1, 0);
+  const Eigen::Matrix3d R_TQ = det > 0.0 ? Eigen::Matrix3d::Identity()
+                                         : Eigen::Matrix3d(Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal());
+  const double half = 0.5 * params.board_squares * params.square_size;
+  m.X_TQ = geometry::RigidTransform(R_TQ, Eigen::Vector3d(0.0, 0.0, -params.board_offset) -
+                                              R_TQ * Eigen::Vector3d(half, half, 0.0));
+  m.K = cv::Matx33d(params.focal_px, 0.0, 0.5 * params.image_width, 0.0, params.focal_px, 0.5 * params.image_height,
+                    0.0, 0.0, 1.0);
+}
+
+CharucoRenderer::~CharucoRenderer() = default;
+
+const geometry::RigidTransform& CharucoRenderer::X_TQ() const { return impl_->X_TQ; }
+
+int CharucoRenderer::last_corner_count() const { return impl_->corners; }
+
+std::optional<ToolPoseSample> CharucoRenderer::sample(TimeNs t, const geometry::RigidTransform& X_ST) {
+  Impl& m = *impl_;
+  const geometry::RigidTransform X_SQ = X_ST * m.X_TQ;
+  const Eigen::Matrix3d& R = X_SQ.rotation();
+  const Eigen::Vector3d& p = X_SQ.translation();
+  const cv::Matx33d Rt(R(0, 0), R(0, 1), p.x(), R(1, 0), R(1, 1), p.y(), R(2, 0), R(2, 1), p.z());
+  const cv::Matx33d H_image_draw = m.K * Rt * m.H_draw_board.inv();
+
+  const cv::Size size(m.params.image_width, m.params.image_height);
+  cv::warpPerspective(m.drawing, m.image, H_image_draw, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                      cv::Scalar(255));
+  cv::GaussianBlur(m.image, m.blurred, cv::Size(0, 0), m.params.blur_sigma_px);
+  m.noise.create(size, CV_16SC1);
+  m.rng.fill(m.noise, cv::RNG::NORMAL, 0.0, m.params.pixel_noise);
+  cv::Mat noisy;
+  m.blurred.convertTo(noisy, CV_16SC1);
+  noisy += m.noise;
+  noisy.convertTo(m.image, CV_8UC1);  // saturates to [0, 255]
+
+  std::vector<std::vector<cv::Point2f>> marker_corners;
+  std::vector<int> marker_ids;
+  cv::aruco::detectMarkers(m.image, m.dictionary, marker_corners, marker_ids, m.detector);
+  m.corners = 0;
+  if (marker_ids.empty()) return std::nullopt;
+  std::vector<cv::Point2f> corners;
+  std::vector<int> ids;
+  const cv::Mat dist = cv::Mat::zeros(1, 5, CV_64F);
+  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, m.image, m.board, corners, ids, m.K, dist);
+  m.corners = static_cast<int>(ids.size());
+  if (ids.size() < 4) return std::nullopt;
+  cv::Vec3d rvec, tvec;
+  if (!cv::aruco::estimatePoseCharucoBoard(corners, ids, m.board, m.K, dist, rvec, tvec)) return std::nullopt;
+
+  cv::Matx33d R_cv;
+  cv::Rodrigues(rvec, R_cv);
+  Eigen::Matrix3d R_SQ;
+  cv::cv2eigen(cv::Mat(R_cv), R_SQ);
+  const geometry::RigidTransform X_SQ_measured(R_SQ, Eigen::Vector3d(tvec[0], tvec[1], tvec[2]));
+  ToolPoseSample s;
+  s.t_ns = t;
+  s.X_ST = X_SQ_measured * m.X_TQ.inverse();
+  return s;
+}
+
+}  // namespace plumbline::drivers::sim

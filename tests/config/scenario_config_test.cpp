@@ -1,0 +1,135 @@
+// Scenario files load into the mock robot's parameters; default.json is the default Scenario; a file
+// that extends another changes only what it states; errors name the file and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config/json_fields.hpp"
+#include "config/scenario_config.hpp"
+
+namespace plumbline::config {
+namespace {
+
+const std::string kDir = "missions/scenarios/";
+
+TEST(ScenarioConfig, DefaultFileIsTheDefaultScenario) {
+  const drivers::sim::Scenario s = load_scenario(kDir + "default.json");
+  const drivers::sim::Scenario d;
+  EXPECT_EQ(s.name, "default");
+  EXPECT_EQ(s.room.length_x, 12.0);
+  EXPECT_EQ(s.room.length_y, 8.0);
+  EXPECT_EQ(s.ceiling.height, 3.0);
+  EXPECT_EQ(s.ceiling.material, "concrete");
+  EXPECT_TRUE(s.ceiling.waves.empty());
+  EXPECT_EQ(s.station, Eigen::Vector3d(1.0, 1.0, 1.6));
+  EXPECT_EQ(s.start.home, Eigen::Vector3d(2.0, 2.0, 0.0));
+  // Every physics and sensor value the code defaults to is the file's value.
+  EXPECT_EQ(s.base.mass, d.base.mass);
+  EXPECT_EQ(s.base.inertia_diag, d.base.inertia_diag);
+  EXPECT_EQ(s.impedance.kp, d.impedance.kp);
+  EXPECT_EQ(s.impedance.kd, d.impedance.kd);
+  EXPECT_EQ(s.impedance.kp_rot, d.impedance.kp_rot);
+  EXPECT_EQ(s.impedance.kd_rot, d.impedance.kd_rot);
+  EXPECT_EQ(s.impedance.max_torque, d.impedance.max_torque);
+  EXPECT_EQ(s.disturbance.force_sigma, d.disturbance.force_sigma);
+  EXPECT_EQ(s.disturbance.torque_sigma, d.disturbance.torque_sigma);
+  EXPECT_EQ(s.end_effector.k_z, d.end_effector.k_z);
+  EXPECT_EQ(s.end_effector.k_lateral, d.end_effector.k_lateral);
+  EXPECT_EQ(s.end_effector.k_tilt, d.end_effector.k_tilt);
+  EXPECT_EQ(s.end_effector.lateral_travel, d.end_effector.lateral_travel);
+  EXPECT_EQ(s.wheels.rolling_resistance, d.wheels.rolling_resistance);
+  EXPECT_EQ(s.wheels.drive_stiffness, d.wheels.drive_stiffness);
+  EXPECT_EQ(s.ceiling.surface.traction_mu, d.ceiling.surface.traction_mu);
+  EXPECT_EQ(s.pen.scatter_sigma, d.pen.scatter_sigma);
+  EXPECT_EQ(s.sensors.imu.gyro_noise_density, d.sensors.imu.gyro_noise_density);
+  EXPECT_EQ(s.sensors.imu.accel_turn_on_bias, d.sensors.imu.accel_turn_on_bias);
+  EXPECT_EQ(s.sensors.prism.timing.rate_hz, 15.0);
+  EXPECT_EQ(s.sensors.prism.sigma, d.sensors.prism.sigma);
+  EXPECT_EQ(s.sensors.tool.position_sigma, d.sensors.tool.position_sigma);
+  EXPECT_EQ(s.sensors.tool.board_squares, d.sensors.tool.board_squares);
+  EXPECT_EQ(s.sensors.tool.blur_sigma_px, d.sensors.tool.blur_sigma_px);
+  EXPECT_EQ(s.sensors.tool.pixel_noise, d.sensors.tool.pixel_noise);
+  EXPECT_EQ(s.sensors.depth.sigma_per_range, d.sensors.depth.sigma_per_range);
+  EXPECT_EQ(s.sensors.extrinsics.prism_mount, d.sensors.extrinsics.prism_mount);
+  EXPECT_TRUE(s.cad_extrinsics.X_IS.is_nearly_equal_to(d.cad_extrinsics.X_IS, 1e-12));
+  EXPECT_EQ(s.cad_extrinsics.p_IP, d.cad_extrinsics.p_IP);
+}
+
+TEST(ScenarioConfig, EveryScenarioFileLoads) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kDir)) {
+    if (entry.path().extension() != ".json") continue;
+    EXPECT_NO_THROW(load_scenario(entry.path().string())) << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 5);
+}
+
+TEST(ScenarioConfig, ExtendsChangesOnlyWhatItStates) {
+  const drivers::sim::Scenario base = load_scenario(kDir + "default.json");
+  const drivers::sim::Scenario d = load_scenario(kDir + "dropouts.json");
+  EXPECT_EQ(d.name, "dropouts");
+  ASSERT_EQ(d.sensors.prism.timing.dropouts.size(), 2u);
+  EXPECT_EQ(d.sensors.prism.timing.dropouts[1].start, 60.0);
+  EXPECT_EQ(d.sensors.prism.timing.dropouts[1].end, 75.0);
+  EXPECT_EQ(d.sensors.prism.timing.rate_hz, base.sensors.prism.timing.rate_hz);
+  EXPECT_EQ(d.sensors.prism.sigma, base.sensors.prism.sigma);
+  EXPECT_EQ(d.ceiling.height, base.ceiling.height);
+  const drivers::sim::Scenario lab = load_scenario(kDir + "paper_lab.json");
+  EXPECT_TRUE(lab.ablation.perfect_state);
+  EXPECT_TRUE(lab.ablation.compliance);
+  const drivers::sim::Scenario faults = load_scenario(kDir + "faults.json");
+  EXPECT_EQ(faults.pen.jam_after_actuations, 3);
+  const drivers::sim::Scenario sheets = load_scenario(kDir + "paper_sheets.json");
+  ASSERT_EQ(sheets.ceiling.patches.size(), 2u);
+  EXPECT_EQ(sheets.ceiling.patches[0].material, "paper");
+  EXPECT_LT(sheets.ceiling.patches[0].surface.traction_mu, sheets.ceiling.surface.traction_mu);
+  EXPECT_EQ(load_scenario(kDir + "uneven_ceiling.json").ceiling.waves.size(), 3u);
+}
+
+class BrokenScenario : public ::testing::Test {
+ protected:
+  std::string write(const nlohmann::json& j) {
+    const std::string path = (std::filesystem::path(kDir) / "broken_test_scenario.json.tmp").string();
+    std::ofstream(path) << j.dump();
+    return path;
+  }
+  void TearDown() override { std::filesystem::remove(std::filesystem::path(kDir) / "broken_test_scenario.json.tmp"); }
+  nlohmann::json base_ = load_scenario_json(kDir + "default.json");
+};
+
+TEST_F(BrokenScenario, AMissingFieldIsNamedWithItsPath) {
+  base_["sensors"]["prism"].erase("sigma_m");
+  const std::string file = write(base_);
+  try {
+    load_scenario(file);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "sensors.prism.sigma_m");
+    EXPECT_EQ(e.file(), file);
+  }
+}
+
+TEST_F(BrokenScenario, AnEvenBoardIsRefused) {
+  base_["sensors"]["tool_camera"]["board_squares"] = 6;
+  try {
+    load_scenario(write(base_));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "sensors.tool_camera.board_squares");
+  }
+}
+
+TEST_F(BrokenScenario, ABadDropoutWindowIsNamed) {
+  base_["sensors"]["vio"]["timing"]["dropouts_s"] = nlohmann::json::array({nlohmann::json::array({5.0, 4.0})});
+  try {
+    load_scenario(write(base_));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "sensors.vio.timing.dropouts_s[0]");
+  }
+}
+
+}  // namespace
+}  // namespace plumbline::config
