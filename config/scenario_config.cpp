@@ -219,6 +219,8 @@ void read_sensors(const nlohmann::json& node, const JsonFields& root, Scenario& 
   o.tool.board_offset = non_negative(tool, "board_offset_m");
   o.tool.blur_sigma_px = positive(tool, "blur_sigma_px");
   o.tool.pixel_noise = non_negative(tool, "pixel_noise");
+  o.tool.focal_calibration_error = tool.number("focal_calibration_error");
+  o.tool.center_calibration_error_px = tool.number("center_calibration_error_px");
 
   const JsonFields depth = f.object("depth");
   o.depth.timing = read_timing(raw.at("depth"), depth);

@@ -23,7 +23,8 @@ struct CharucoRenderer::Impl {
   cv::Ptr<cv::aruco::DetectorParameters> detector;
   cv::Mat drawing;
   cv::Matx33d H_draw_board;  // board plane (m) -> drawing pixels
-  cv::Matx33d K;
+  cv::Matx33d K;            // the true intrinsics (rendering)
+  cv::Matx33d K_estimator;  // the calibrated ones the detector uses
   geometry::RigidTransform X_TQ;
   cv::Mat image, blurred, noise;
   int corners = 0;
@@ -72,6 +73,10 @@ CharucoRenderer::CharucoRenderer(const ToolCameraParams& params, Random random) 
                                               R_TQ * Eigen::Vector3d(half, half, 0.0));
   m.K = cv::Matx33d(params.focal_px, 0.0, 0.5 * params.image_width, 0.0, params.focal_px, 0.5 * params.image_height,
                     0.0, 0.0, 1.0);
+  const double f = params.focal_px * (1.0 + params.focal_calibration_error);
+  const double dc = params.center_calibration_error_px;
+  m.K_estimator = cv::Matx33d(f, 0.0, 0.5 * params.image_width + dc, 0.0, f, 0.5 * params.image_height + dc, 0.0,
+                              0.0, 1.0);
 }
 
 CharucoRenderer::~CharucoRenderer() = default;
@@ -107,11 +112,14 @@ std::optional<ToolPoseSample> CharucoRenderer::sample(TimeNs t, const geometry::
   std::vector<cv::Point2f> corners;
   std::vector<int> ids;
   const cv::Mat dist = cv::Mat::zeros(1, 5, CV_64F);
-  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, m.image, m.board, corners, ids, m.K, dist);
+  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, m.image, m.board, corners, ids, m.K_estimator,
+                                       dist);
   m.corners = static_cast<int>(ids.size());
   if (ids.size() < 4) return std::nullopt;
   cv::Vec3d rvec, tvec;
-  if (!cv::aruco::estimatePoseCharucoBoard(corners, ids, m.board, m.K, dist, rvec, tvec)) return std::nullopt;
+  if (!cv::aruco::estimatePoseCharucoBoard(corners, ids, m.board, m.K_estimator, dist, rvec, tvec)) {
+    return std::nullopt;
+  }
 
   cv::Matx33d R_cv;
   cv::Rodrigues(rvec, R_cv);

@@ -66,16 +66,19 @@ struct ToolCameraParams {
   double position_sigma = 5e-4;    ///< per axis [m]: a 3-D Gaussian with 0.8 mm mean error
   double yaw_sigma = 4.4e-3;       ///< [rad]: 0.2 deg mean absolute error
   double tilt_sigma = 4.4e-3;      ///< roll and pitch [rad] (default: as yaw)
-  // Rendered mode (default values: a See3CAM-class camera at about 0.1 m from a 5 x 5 board).
-  int image_width = 640;
-  int image_height = 480;
-  double focal_px = 420.0;         ///< [px]
+  // Rendered mode (default values: a See3CAM-class camera at about 0.1 m from a 5 x 5 board, tuned so
+  // that the rendered pose errors land near the paper's 0.8 mm / 0.2 deg; docs/mock-robot.md).
+  int image_width = 320;           ///< [px] (binned stream at 60 Hz)
+  int image_height = 240;
+  double focal_px = 190.0;         ///< [px] (wide lens: about 80 deg horizontal field of view)
   int board_squares = 5;           ///< squares per side (odd: OpenCV 4.6's ChArUco pattern, SPEC 6)
   double square_size = 0.016;      ///< [m]
   double marker_size = 0.012;      ///< [m]
   double board_offset = 0.004;     ///< board plane below the pen-tip plane T [m]
-  double blur_sigma_px = 0.8;      ///< Gaussian blur of the rendered image [px]
-  double pixel_noise = 3.0;        ///< Gaussian image noise [grey levels]
+  double blur_sigma_px = 1.0;      ///< Gaussian blur of the rendered image [px] (defocus, motion)
+  double pixel_noise = 14.0;       ///< Gaussian image noise [grey levels] (short exposure at 60 Hz)
+  double focal_calibration_error = 0.003;   ///< relative error of the focal length the estimator uses
+  double center_calibration_error_px = 1.2;  ///< error of its principal point [px] (both axes)
 };
 
 /// ToF depth camera on the base looking up along I's z (default noise, SPEC 6).

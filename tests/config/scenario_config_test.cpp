@@ -50,6 +50,9 @@ TEST(ScenarioConfig, DefaultFileIsTheDefaultScenario) {
   EXPECT_EQ(s.sensors.tool.board_squares, d.sensors.tool.board_squares);
   EXPECT_EQ(s.sensors.tool.blur_sigma_px, d.sensors.tool.blur_sigma_px);
   EXPECT_EQ(s.sensors.tool.pixel_noise, d.sensors.tool.pixel_noise);
+  EXPECT_EQ(s.sensors.tool.focal_px, d.sensors.tool.focal_px);
+  EXPECT_EQ(s.sensors.tool.image_width, d.sensors.tool.image_width);
+  EXPECT_EQ(s.sensors.tool.center_calibration_error_px, d.sensors.tool.center_calibration_error_px);
   EXPECT_EQ(s.sensors.depth.sigma_per_range, d.sensors.depth.sigma_per_range);
   EXPECT_EQ(s.sensors.extrinsics.prism_mount, d.sensors.extrinsics.prism_mount);
   EXPECT_TRUE(s.cad_extrinsics.X_IS.is_nearly_equal_to(d.cad_extrinsics.X_IS, 1e-12));
