@@ -102,6 +102,8 @@ void read_physics(const JsonFields& root, Scenario& s) {
   const JsonFields c = root.object("impedance");
   s.impedance.kp = positive(c, "kp_per_s2");
   s.impedance.kd = positive(c, "kd_per_s");
+  s.impedance.ki = non_negative(c, "ki_per_s3");
+  s.impedance.max_integral_accel = positive(c, "max_integral_accel_m_s2");
   s.impedance.kp_rot = positive(c, "kp_rot_per_s2");
   s.impedance.kd_rot = positive(c, "kd_rot_per_s");
   s.impedance.max_accel = positive(c, "max_accel_m_s2");

@@ -18,14 +18,18 @@ FlightController::FlightController(const ImpedanceParams& params, double mass, c
     : params_(params), mass_(mass), inertia_(inertia_diag) {}
 
 Wrench FlightController::compute(const geometry::RigidTransform& X_OI, const Eigen::Vector3d& v_OI_O,
-                                 const Eigen::Vector3d& w_OI_I) const {
+                                 const Eigen::Vector3d& w_OI_I, double dt) {
   Wrench wrench;
   if (!reference_) return wrench;
   const BaseReference& ref = *reference_;
 
+  const Eigen::Vector3d position_error = X_OI.translation() - ref.X_OI.translation();
+  if (params_.ki > 0.0) {
+    integral_ = clip_norm(integral_ + dt * position_error, params_.max_integral_accel / params_.ki);
+  }
   const Eigen::Vector3d a_cmd =
-      clip_norm(ref.a_OI_O - params_.kd * (v_OI_O - ref.v_OI_O) -
-                    params_.kp * (X_OI.translation() - ref.X_OI.translation()),
+      clip_norm(ref.a_OI_O - params_.kd * (v_OI_O - ref.v_OI_O) - params_.kp * position_error -
+                    params_.ki * integral_,
                 params_.max_accel);
   const Eigen::Vector3d gravity_compensation(0.0, 0.0, mass_ * kGravity);
   wrench.force = gravity_compensation + clip_norm(mass_ * a_cmd, params_.max_force_beyond_gravity);

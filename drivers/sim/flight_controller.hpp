@@ -2,7 +2,7 @@
 // The flight controller of the omnidirectional base: the OMAV impedance law (SPEC 6)
 //   M_v (a - a_ref) + D (v - v_ref) + K (x - x_ref) = F_ext
 // realised without force sensing, so per unit mass
-//   a_cmd = a_ref - Kd (v - v_ref) - Kp (p - p_ref),                     |a_cmd| <= max_accel
+//   a_cmd = a_ref - Kd (v - v_ref) - Kp (p - p_ref) - Ki int (p - p_ref) dt,  |a_cmd| <= max_accel
 //   alpha_cmd = R^T R_ref alpha_ref - Kd_rot (w - R^T R_ref w_ref) - Kp_rot Log(R_ref^T R),
 //                                                                       |alpha_cmd| <= max_angular_accel
 // and the wrench F_O = m (a_cmd - g_O), tau_I = J alpha_cmd + w x J w, clipped to the wrench limits
@@ -32,20 +32,25 @@ class FlightController {
   /// `mass` and `inertia_diag` are the controller's model of the robot (what it compensates).
   FlightController(const ImpedanceParams& params, double mass, const Eigen::Vector3d& inertia_diag);
 
-  void set_reference(const BaseReference& reference) { reference_ = reference; }
+  void set_reference(const BaseReference& reference) {
+    if (!reference_) integral_.setZero();
+    reference_ = reference;
+  }
   bool armed() const { return reference_.has_value(); }
   /// Stop commanding (motors off): the next compute() returns a zero wrench until a new reference.
   void disarm() { reference_.reset(); }
 
-  /// The wrench for the body state in O: force in O, torque in I. Zero while disarmed.
+  /// The wrench for the body state in O: force in O, torque in I. Zero while disarmed. `dt` [s] is the
+  /// time since the last call (the integral's step).
   Wrench compute(const geometry::RigidTransform& X_OI, const Eigen::Vector3d& v_OI_O,
-                 const Eigen::Vector3d& w_OI_I) const;
+                 const Eigen::Vector3d& w_OI_I, double dt);
 
  private:
   ImpedanceParams params_;
   double mass_;
   Eigen::Vector3d inertia_;
   std::optional<BaseReference> reference_;
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // int (p - p_ref) dt [m s], in O
 };
 
 }  // namespace plumbline::drivers::sim

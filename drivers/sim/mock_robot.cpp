@@ -140,7 +140,8 @@ void MockRobot::step() {
   if (step_index_ % controller_divider_ == 0) {
     const geometry::RigidTransform& X_BO = vio_.X_BO();
     const geometry::RigidTransform X_OI = X_BO.inverse() * X_BI();
-    const Wrench w = controller_.compute(X_OI, X_BO.rotation().transpose() * s.v_BI_B, s.w_BI_I);
+    const Wrench w = controller_.compute(X_OI, X_BO.rotation().transpose() * s.v_BI_B, s.w_BI_I,
+                                         controller_divider_ * dt_);
     command_.force = X_BO.rotation() * w.force;
     command_.torque = w.torque;
   }

@@ -29,6 +29,10 @@ struct BaseParams {
 struct ImpedanceParams {
   double kp = 6.0;                   ///< position stiffness per unit mass [s^-2], OMAV controller
   double kd = 4.7;                   ///< velocity damping per unit mass [s^-1], OMAV controller
+  /// Integral action on the position error per unit mass [s^-3] (default, beyond SPEC's law: flight
+  /// controllers integrate to cancel thrust-model errors and steady forces; docs/mock-robot.md).
+  double ki = 2.0;
+  double max_integral_accel = 2.0;   ///< anti-windup bound of the integral term [m/s^2] (default)
   /// Attitude stiffness per unit inertia [s^-2] (default, not published): pushing 15 N at 0.18 m above I
   /// is a column under compression; below about 150 s^-2 the base buckles (docs/mock-robot.md).
   double kp_rot = 200.0;
@@ -42,7 +46,7 @@ struct ImpedanceParams {
 
 /// Ornstein-Uhlenbeck disturbance per axis: dx = -x/tau dt + sigma sqrt(2/tau) dW (stationary std sigma).
 struct DisturbanceParams {
-  double force_sigma = 0.3;    ///< [N] per axis (default: indoor hover; tuned: E1)
+  double force_sigma = 0.9;    ///< [N] per axis (SPEC 6 default 0.3; tuned to E1's free flight, docs/mock-robot.md)
   double force_tau = 0.5;      ///< [s] (default)
   double torque_sigma = 0.03;  ///< [N m] per axis (default; tuned: E1)
   double torque_tau = 0.5;     ///< [s] (default)
@@ -85,7 +89,7 @@ struct WheelParams {
   double max_speed = 6.0;            ///< [rad/s] (default: about 57 rpm no-load)
   double drive_stiffness = 600.0;    ///< load droop: force per slip speed [N s/m] (default: stall 75 N over
                                      ///< no-load 0.12 m/s of an XL430-class servo; tuned: E1)
-  double rolling_resistance = 0.01;  ///< roller (and free wheel) resistance [N/N] (SPEC 6: 0.01-0.05)
+  double rolling_resistance = 0.02;  ///< roller (and free wheel) resistance [N/N] (SPEC 6: 0.01-0.05; tuned: E1)
   double contact_stiffness = 2.0e4;  ///< normal penalty per wheel [N/m] (default: stable at 1 kHz)
   double contact_damping = 40.0;     ///< [N s/m] per wheel (default: about 0.6 of critical)
 };

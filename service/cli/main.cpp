@@ -2,12 +2,14 @@
 // here; `plumbline SUBCOMMAND --help` documents each.
 #include <CLI/CLI.hpp>
 
+#include "service/cli/experiment_command.hpp"
 #include "service/cli/plan_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Plumbline: plans, lock-step missions and the paper's experiments against the mock robot"};
   app.require_subcommand(1);
   plumbline::cli::add_plan_command(app);
+  plumbline::cli::add_experiment_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -29,6 +29,7 @@ TEST(ScenarioConfig, DefaultFileIsTheDefaultScenario) {
   EXPECT_EQ(s.base.inertia_diag, d.base.inertia_diag);
   EXPECT_EQ(s.impedance.kp, d.impedance.kp);
   EXPECT_EQ(s.impedance.kd, d.impedance.kd);
+  EXPECT_EQ(s.impedance.ki, d.impedance.ki);
   EXPECT_EQ(s.impedance.kp_rot, d.impedance.kp_rot);
   EXPECT_EQ(s.impedance.kd_rot, d.impedance.kd_rot);
   EXPECT_EQ(s.impedance.max_torque, d.impedance.max_torque);

@@ -87,8 +87,8 @@ TEST(MockRobotPhysics, PushingAgainstTheCeilingIsStableAndCompressesTheSprings) 
   BodyState start;
   start.p_BI = Eigen::Vector3d(4.0, 3.0, contact_height(s) - 0.02);
   robot.set_base_state(start);
-  // Reference at the contact height with a 15 N feed-forward push: the springs take 15 mm.
-  robot.apply(reference_in_building(robot, Eigen::Vector3d(4.0, 3.0, contact_height(s)), 0.0,
+  // Reference 15 mm above the contact height with a 15 N feed-forward push: the springs take 15 mm.
+  robot.apply(reference_in_building(robot, Eigen::Vector3d(4.0, 3.0, contact_height(s) + 0.015), 0.0,
                                     Eigen::Vector3d(0.0, 0.0, 15.0)));
   run(robot, 4.0);
   ASSERT_TRUE(robot.end_effector().in_contact());
@@ -188,7 +188,7 @@ TEST(MockRobotPhysics, PenMarksOnlyWhenPressedAndRecordsTheTruePosition) {
   run(robot, 1.0);
   EXPECT_TRUE(robot.pen().extended());
   EXPECT_TRUE(robot.marks().empty());  // 5 cm below the ceiling
-  robot.apply(reference_in_building(robot, Eigen::Vector3d(4.0, 3.0, contact_height(s)), 0.0,
+  robot.apply(reference_in_building(robot, Eigen::Vector3d(4.0, 3.0, contact_height(s) + 0.015), 0.0,
                                     Eigen::Vector3d(0.0, 0.0, 15.0)));
   run(robot, 3.0);
   ASSERT_EQ(robot.marks().size(), 1u);
@@ -204,7 +204,7 @@ TEST(MockRobotPhysics, AJammedPenNeverMarksAndReportsRetracted) {
   BodyState start;
   start.p_BI = Eigen::Vector3d(4.0, 3.0, contact_height(s) - 0.01);
   robot.set_base_state(start);
-  robot.apply(reference_in_building(robot, Eigen::Vector3d(4.0, 3.0, contact_height(s)), 0.0,
+  robot.apply(reference_in_building(robot, Eigen::Vector3d(4.0, 3.0, contact_height(s) + 0.015), 0.0,
                                     Eigen::Vector3d(0.0, 0.0, 15.0)));
   PenCommand pen;
   pen.extend = true;
