@@ -85,10 +85,6 @@ RunErrors run_once(const AblationOptions& o, AblationConfig config, std::uint64_
   return errors;
 }
 
-nlohmann::json stats_json(const ErrorStatistics& s) {
-  return {{"mae_mm", s.mae_mm}, {"std_mm", s.std_mm}, {"p90_mm", s.p90_mm}};
-}
-
 }  // namespace
 
 const char* ablation_key(AblationConfig config) {
