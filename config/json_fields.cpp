@@ -30,6 +30,8 @@ nlohmann::json JsonFields::parse_file(const std::string& file) {
   } catch (const nlohmann::json::parse_error& e) {
     // e.what() carries "line L, column C" from the parser's position.
     throw ConfigError(file, "(syntax)", e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file, "(value)", e.what());  // e.g. a number too large for a double
   }
 }
 

@@ -114,6 +114,10 @@ PlanParseResult parse_plan_json(std::string_view text, const PlanParseOptions& o
     if (colon != std::string::npos) message = message.substr(colon + 7);
     errors.push_back({pos.line, pos.column, "", "JSON syntax error: " + message});
     return finish_parse(std::move(plan), std::move(errors), options);
+  } catch (const json::exception& e) {
+    // Not a syntax error but still a file nlohmann rejects (a number too large for a double: out_of_range).
+    errors.push_back({0, 0, "", std::string("JSON error: ") + e.what()});
+    return finish_parse(std::move(plan), std::move(errors), options);
   }
   if (!doc.is_object()) {
     errors.push_back({1, 1, "", "expected a JSON object with \"points\""});

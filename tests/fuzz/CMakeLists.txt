@@ -22,6 +22,7 @@ set(PLUMBLINE_FUZZ_SECONDS 15 CACHE STRING "Run time of each fuzz test [s]")
 foreach(format json csv landxml dxf)
   add_test(NAME fuzz_plan_${format}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh ${_fuzz_bin}/fuzz_plan_${format}
-                   ${CMAKE_SOURCE_DIR}/missions/examples ${CMAKE_BINARY_DIR}/fuzz-corpus/${format} ${PLUMBLINE_FUZZ_SECONDS})
+                   ${CMAKE_SOURCE_DIR}/missions/examples ${CMAKE_BINARY_DIR}/fuzz-corpus/${format} ${PLUMBLINE_FUZZ_SECONDS}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
   set_tests_properties(fuzz_plan_${format} PROPERTIES LABELS "integration;fuzz" TIMEOUT 120)
 endforeach()

@@ -78,6 +78,13 @@ TEST(PlanJson, FieldErrorsNameThePointAndItsLine) {
   EXPECT_FALSE(r.plan.has_value());  // rejected whole
 }
 
+TEST(PlanJson, ANumberTooLargeForADoubleIsAnErrorNotACrash) {
+  // Found by fuzz_plan_json: nlohmann throws out_of_range (not parse_error) on 666666E666666.
+  const PlanParseResult r = parse_plan_json(R"({"points": [{"id": "a", "x": 666666E666666, "y": 2}]})", {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.errors.at(0).message.find("JSON error"), std::string::npos) << errors_of(r);
+}
+
 TEST(PlanJson, WrongFormatOrVersionIsRejected) {
   EXPECT_FALSE(parse_plan_json(R"({"format": "other", "points": [{"id": "a", "x": 1, "y": 2}]})", {}).ok());
   EXPECT_FALSE(parse_plan_json(R"({"version": 2, "points": [{"id": "a", "x": 1, "y": 2}]})", {}).ok());
