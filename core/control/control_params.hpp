@@ -3,6 +3,7 @@
 // Loaded with the policies' tuning from deploy/config/policies.json (config/policies_config).
 
 #include "core/common/time.hpp"
+#include "core/rmp/attractor.hpp"
 #include "core/rmp/policy_params.hpp"
 #include "core/rmp/rmp.hpp"
 
@@ -50,8 +51,22 @@ struct OmniWheelGeometry {
   double max_wheel_speed = 5.0;
 };
 
+/// The free-flight base goal (takeoff, transit, retract, return, land, holds): an attractor of the base's
+/// position in O toward the sequencer's goal, summed with the five policies on the base's linear axes.
+/// Not one of the paper's five (the paper leaves free flight to its planner); sized so transit runs at
+/// the reference's velocity limit and settles without overshoot.
+struct BaseGoalParams {
+  /// alpha 2 m/s^2 saturates at 0.5 m/s with beta 4 s^-1 (the reference's velocity limit); c = 0.3 m gives
+  /// k = alpha / (c ln 2) = 9.6 s^-2 near the goal, with beta 4 close to critical (2 sqrt(k) = 6.2).
+  rmp::AttractorParams attractor{2.0, 4.0, 0.3};
+  /// Metric weight on each linear axis: equal to the contact policies' weights, so a goal never
+  /// overrides them where both act.
+  double weight = 1.0;
+};
+
 /// Everything the navigation cycle needs besides the robot's extrinsics.
 struct NavigationParams {
+  BaseGoalParams base_goal;
   rmp::PolicyParams policies;
   rmp::ResolveTolerances resolve;
   BaseReferenceLimits base;

@@ -70,6 +70,19 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
       angular_sum.add<3>(rmp::DiagonalRmp<3>{v.task.f.tail<3>(), v.task.metric.tail<3>()}, v.R_XC);
     }
   }
+  if (in.has_base_goal) {
+    // The goal attractor acts in O itself: its Jacobian is the identity.
+    const BaseGoalParams& g = params_.base_goal;
+    const Eigen::Vector3d error = in.p_OI_goal - in.X_OI.translation();
+    rmp::DiagonalRmp<3> goal;
+    goal.f = rmp::attractor_accel<3>(error, base_.reference().v_OI_O, g.attractor);
+    goal.metric = Eigen::Vector3d(g.weight, g.weight, in.base_goal_z ? g.weight : 0.0);
+    linear_sum.add<3>(goal, Eigen::Matrix3d::Identity());
+    tm.base_goal_accel_O = goal.f;
+  } else {
+    tm.base_goal_accel_O.setZero();
+  }
+  tm.base_goal_active = in.has_base_goal;
   const rmp::Resolution<3> linear = linear_sum.resolve(params_.resolve);
   const rmp::Resolution<3> angular = angular_sum.resolve(params_.resolve);
   const rmp::Resolution<3> ee = ee_sum.resolve(params_.resolve);

@@ -41,6 +41,11 @@ struct NavigationInputs {
   Eigen::Vector3d p_BT_target = Eigen::Vector3d::Zero();  ///< marking target in B [m]
   Eigen::Vector3d p_B_station = Eigen::Vector3d::Zero();  ///< total station position in B [m]
   rmp::PolicyMask enabled = rmp::kAllPoliciesOff;         ///< the sequencer's choice for this phase
+  /// Free flight: the base's goal position in O (BaseGoalParams); on z too unless base_goal_z is false
+  /// (depth servoing owns z while the goal holds x and y).
+  bool has_base_goal = false;
+  Eigen::Vector3d p_OI_goal = Eigen::Vector3d::Zero();
+  bool base_goal_z = true;
 };
 
 /// The outputs of one cycle.

@@ -29,6 +29,8 @@ struct NavigationTelemetry {
   std::array<PolicyTelemetry, rmp::kPolicyCount> policies;  ///< indexed by rmp::PolicyId
   Vector6 base_accel_O = Vector6::Zero();                  ///< resolved (a, alpha) of the base, in O
   Eigen::Vector3d ee_accel_B = Eigen::Vector3d::Zero();      ///< resolved (a_x, a_y, alpha_z) of the EE, in B
+  bool base_goal_active = false;                             ///< the free-flight base goal acts
+  Eigen::Vector3d base_goal_accel_O = Eigen::Vector3d::Zero();  ///< its acceleration, in O
   bool base_degenerate = true;                               ///< no metric on the base at all
   bool base_linear_degenerate = true;                        ///< no metric on its translation: braking
   bool base_angular_degenerate = true;                       ///< no metric on its rotation: braking

@@ -163,6 +163,53 @@ TEST(NavigationCycle, DepthServoingBringsABaseThatTracksItsReferenceToTheCeiling
   EXPECT_NEAR(distance, params.policies.depth_servoing.contact_distance, 1e-4);
 }
 
+TEST(NavigationCycle, TheBaseGoalFliesTheBaseThereAndStops) {
+  const NavigationParams params;
+  NavigationCycle cycle(params, geometry::RobotExtrinsics{});
+  NavigationInputs in = in_contact();
+  in.has_tool_pose = false;
+  in.X_OI = RigidTransform(Eigen::Vector3d(2.0, 2.0, 0.0));
+  in.has_base_goal = true;
+  in.p_OI_goal = Eigen::Vector3d(5.0, 3.0, 2.2);
+  double max_speed = 0.0;
+  double max_overshoot = 0.0;
+  for (int i = 0; i < 4000; ++i) {  // 20 s
+    in.t_ns = i * kPeriod;
+    const NavigationOutput& out = cycle.step(in);
+    in.X_OI = out.base.X_OI;  // a perfectly tracking impedance controller
+    in.v_OI_O = out.base.v_OI_O;
+    max_speed = std::max(max_speed, in.v_OI_O.norm());
+    max_overshoot = std::max(max_overshoot, in.X_OI.translation().x() - in.p_OI_goal.x());
+  }
+  EXPECT_LT((in.X_OI.translation() - in.p_OI_goal).norm(), 0.005);
+  EXPECT_LT(in.v_OI_O.norm(), 0.01);
+  EXPECT_LE(max_speed, params.base.max_linear_velocity + 1e-9);
+  EXPECT_LT(max_overshoot, 0.02);
+  EXPECT_TRUE(cycle.last().telemetry.base_goal_active);
+}
+
+TEST(NavigationCycle, WithoutZTheBaseGoalLeavesHeightToDepthServoing) {
+  const NavigationParams params;
+  NavigationCycle cycle(params, geometry::RobotExtrinsics{});
+  NavigationInputs in = in_contact();
+  in.has_tool_pose = false;
+  in.enabled[rmp::index_of(PolicyId::kDepthServoing)] = true;
+  in.X_OI = RigidTransform(Eigen::Vector3d(2.05, 2.0, 2.2));
+  in.has_base_goal = true;
+  in.p_OI_goal = Eigen::Vector3d(2.0, 2.0, 2.2);  // z would hold 2.2 m if it counted
+  in.base_goal_z = false;
+  for (int i = 0; i < 3000; ++i) {
+    in.t_ns = i * kPeriod;
+    in.depth = 3.0 - in.X_OI.translation().z();
+    const NavigationOutput& out = cycle.step(in);
+    in.X_OI = out.base.X_OI;
+    in.v_OI_O = out.base.v_OI_O;
+  }
+  EXPECT_NEAR(in.X_OI.translation().x(), 2.0, 0.005);
+  const double distance = 3.0 - in.X_OI.translation().z() - params.policies.depth_servoing.platform_offset;
+  EXPECT_NEAR(distance, params.policies.depth_servoing.contact_distance, 1e-3);
+}
+
 TEST(NavigationCycle, ACycleDoesNotAllocate) {
   NavigationCycle cycle(NavigationParams{}, geometry::RobotExtrinsics{});
   NavigationInputs in = in_contact();
