@@ -30,10 +30,11 @@ function(plumbline_module)
   set_target_properties(${M_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# plumbline_test(NAME <test> SOURCES ... DEPS ... LABEL unit|integration|e2e [TIMEOUT s])
-# One GoogleTest executable registered with CTest per test case, labelled.
+# plumbline_test(NAME <test> SOURCES ... DEPS ... LABEL unit|integration|e2e [TIMEOUT s] [LOCK resource])
+# One GoogleTest executable registered with CTest per test case, labelled. LOCK names a resource (a DDS
+# domain, a port) the test cases must not share with other tests running in parallel.
 function(plumbline_test)
-  cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT;LOCK" "SOURCES;DEPS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
@@ -44,6 +45,10 @@ function(plumbline_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main plumbline_warnings
                                           plumbline_sanitizers)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+  set(_lock "")
+  if(T_LOCK)
+    set(_lock RESOURCE_LOCK ${T_LOCK})
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} ${_lock}
                        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -1,0 +1,20 @@
+#pragma once
+// Topic names of the robot link (SPEC 9). Sensors flow robot -> service, commands service -> robot,
+// heartbeats both ways; the message types and units are in idl/plumbline_robot.idl.
+
+namespace plumbline::drivers::dds::topics {
+
+inline constexpr const char* kImu = "plumbline/sensor/imu";
+inline constexpr const char* kVio = "plumbline/sensor/vio";
+inline constexpr const char* kPrism = "plumbline/sensor/prism";
+inline constexpr const char* kToolPose = "plumbline/sensor/tool_pose";
+inline constexpr const char* kDepth = "plumbline/sensor/depth";
+inline constexpr const char* kWheelState = "plumbline/sensor/wheel_state";
+inline constexpr const char* kPenState = "plumbline/sensor/pen_state";
+inline constexpr const char* kBaseReference = "plumbline/cmd/base_reference";
+inline constexpr const char* kWheelSpeeds = "plumbline/cmd/wheel_speeds";
+inline constexpr const char* kPen = "plumbline/cmd/pen";
+inline constexpr const char* kServiceHeartbeat = "plumbline/heartbeat/service";
+inline constexpr const char* kRobotHeartbeat = "plumbline/heartbeat/robot";
+
+}  // namespace plumbline::drivers::dds::topics
