@@ -4,3 +4,13 @@ plumbline_test(NAME service_store_tests LABEL unit
 plumbline_test(NAME service_auth_tests LABEL unit
   SOURCES service_config_test.cpp authenticator_test.cpp
   DEPS plumbline::service_api)
+add_library(service_test_client STATIC test_client.cpp)
+target_link_libraries(service_test_client PUBLIC nlohmann_json::nlohmann_json PRIVATE Boost::headers Threads::Threads
+                                          plumbline_warnings)
+target_include_directories(service_test_client PUBLIC ${CMAKE_SOURCE_DIR})
+plumbline_test(NAME service_http_tests LABEL integration
+  SOURCES http_api_test.cpp
+  DEPS plumbline::service_api service_test_client)
+plumbline_test(NAME service_ws_tests LABEL integration
+  SOURCES ws_api_test.cpp
+  DEPS plumbline::service_api service_test_client)

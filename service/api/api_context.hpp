@@ -1,0 +1,24 @@
+#pragma once
+// What every request handler of the API shares: the configuration, the token table, the store, the
+// stream hub and the mission runtime (absent in a service that only serves plans and reports).
+
+#include "service/api/authenticator.hpp"
+#include "service/api/mission_control.hpp"
+#include "service/api/service_config.hpp"
+#include "service/api/stream_hub.hpp"
+#include "service/store/store.hpp"
+
+namespace plumbline::service {
+
+struct ApiContext {
+  ApiContext(ServiceConfig c, Store& s, StreamHub& h, MissionControl* m)
+      : config(std::move(c)), auth(config.tokens), store(s), hub(h), mission_control(m) {}
+
+  ServiceConfig config;
+  Authenticator auth;
+  Store& store;
+  StreamHub& hub;
+  MissionControl* mission_control;
+};
+
+}  // namespace plumbline::service

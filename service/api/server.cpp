@@ -1,0 +1,110 @@
+#include "service/api/server.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/strand.hpp>
+#include <spdlog/spdlog.h>
+
+#include "service/api/http_session.hpp"
+#include "service/api/server_state.hpp"
+
+namespace plumbline::service {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+struct Server::Impl {
+  Impl(ServiceConfig config, Store& store, StreamHub& hub, MissionControl* control)
+      : state(std::move(config), store, hub, control), acceptor(ioc) {}
+  // Destroyed in reverse: the io_context (and the sessions its pending handlers hold) before the state
+  // those sessions use.
+
+  void do_accept() {
+    // Each connection on its own strand: its handlers never run concurrently, whatever io_threads is.
+    acceptor.async_accept(net::make_strand(ioc), [this](boost::system::error_code ec, tcp::socket socket) {
+      if (ec) {
+        if (ec == net::error::operation_aborted || !acceptor.is_open()) return;
+        spdlog::warn("accept: {}", ec.message());
+      } else {
+        start_http_session(std::move(socket), state);
+      }
+      do_accept();
+    });
+  }
+
+  ServerState state;
+  net::io_context ioc;
+  tcp::acceptor acceptor;
+  std::vector<std::thread> threads;
+  unsigned short port = 0;
+  bool running = false;
+};
+
+Server::Server(ServiceConfig config, Store& store, StreamHub& hub, MissionControl* mission_control)
+    : impl_(std::make_unique<Impl>(std::move(config), store, hub, mission_control)) {}
+
+Server::~Server() { stop(); }
+
+void Server::start() {
+  const ListenConfig& listen = impl_->state.context.config.listen;
+  boost::system::error_code ec;
+  const auto address = net::ip::make_address(listen.address, ec);
+  if (ec) throw std::runtime_error("listen.address '" + listen.address + "': " + ec.message());
+  const tcp::endpoint endpoint(address, static_cast<unsigned short>(listen.port));
+  auto& acceptor = impl_->acceptor;
+  acceptor.open(endpoint.protocol(), ec);
+  if (!ec) acceptor.set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) acceptor.bind(endpoint, ec);
+  if (!ec) acceptor.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) {
+    throw std::runtime_error("cannot listen on " + listen.address + ":" + std::to_string(listen.port) + ": " +
+                             ec.message());
+  }
+  impl_->port = acceptor.local_endpoint().port();
+  impl_->do_accept();
+  impl_->running = true;
+  for (int i = 0; i < impl_->state.context.config.io_threads; ++i) {
+    impl_->threads.emplace_back([this] { impl_->ioc.run(); });
+  }
+  // The tokens are never logged; their count and roles are enough to check a configuration.
+  spdlog::info("listening on http://{}:{} ({} tokens, web root {})", listen.address, impl_->port,
+               impl_->state.context.config.tokens.size(), impl_->state.context.config.web_root);
+}
+
+unsigned short Server::port() const { return impl_->port; }
+
+void Server::stop() {
+  if (!impl_->running) return;
+  impl_->running = false;
+  impl_->state.stopping = true;
+  net::post(impl_->ioc, [this] {
+    boost::system::error_code ignored;
+    impl_->acceptor.close(ignored);
+  });
+  impl_->state.shut_down_sessions();
+  // Sessions close with going_away (at most their close grace time), HTTP connections as they finish
+  // or time out; then the threads run out of work.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (impl_->state.clients.load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  impl_->ioc.stop();
+  for (auto& t : impl_->threads) t.join();
+  impl_->threads.clear();
+}
+
+ServerStats Server::stats() const {
+  ServerStats s;
+  s.ws_sessions = impl_->state.clients.load();
+  s.queued_bytes = impl_->state.queued_bytes.load();
+  s.queued_messages = impl_->state.queued_messages.load();
+  s.closed_behind = impl_->state.closed_behind.load();
+  return s;
+}
+
+}  // namespace plumbline::service
