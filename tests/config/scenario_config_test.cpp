@@ -94,12 +94,14 @@ TEST(ScenarioConfig, ExtendsChangesOnlyWhatItStates) {
 
 class BrokenScenario : public ::testing::Test {
  protected:
+  // One file per test case outside the source tree: CTest runs the cases as parallel processes.
   std::string write(const nlohmann::json& j) {
-    const std::string path = (std::filesystem::path(kDir) / "broken_test_scenario.json.tmp").string();
-    std::ofstream(path) << j.dump();
-    return path;
+    std::ofstream(path_) << j.dump();
+    return path_;
   }
-  void TearDown() override { std::filesystem::remove(std::filesystem::path(kDir) / "broken_test_scenario.json.tmp"); }
+  void TearDown() override { std::filesystem::remove(path_); }
+  const std::string path_ = ::testing::TempDir() + "/broken_scenario_" +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".json";
   nlohmann::json base_ = load_scenario_json(kDir + "default.json");
 };
 
