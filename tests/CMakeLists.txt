@@ -4,6 +4,7 @@ include(GoogleTest)
 add_library(plumbline_test_support INTERFACE)
 target_include_directories(plumbline_test_support INTERFACE ${CMAKE_SOURCE_DIR})
 target_link_libraries(plumbline_test_support INTERFACE Eigen3::Eigen)
+add_subdirectory(support)
 
 # The tests mirror the source tree; folders of later issues join as they land.
 foreach(dir core/geometry core/estimation core/rmp core/control config missions drivers service cli integration e2e

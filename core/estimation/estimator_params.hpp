@@ -67,11 +67,12 @@ struct LocalSmootherParams {
   /// Re-integrate an IMU factor when its bias estimate moved by more than this from the linearization
   /// bias (norm of the 6-vector, mixed units as in VINS-Mono's check). Default: 10x the in-run stability.
   double reintegration_threshold = 2.5e-2;
-  /// Ceres iterations per update (warm started from the previous solution).
-  int max_iterations = 5;
-  /// Maximum age [ns] beyond the newest IMU stamp a measurement may have before it is rejected as too old
-  /// even inside the window; the window itself is the hard limit.
-  TimeNs max_imu_gap_ns = 50 * kNsPerMillisecond;
+  /// Ceres iterations per update: the window is warm started from the previous solution, so two
+  /// Gauss-Newton steps converge (tests/core/estimation: 1, 2 and 20 iterations give the same error).
+  int max_iterations = 2;
+  /// Initial trust-region radius of Ceres's Levenberg-Marquardt: 1e10 makes the first step Gauss-Newton.
+  /// Ceres's default 1e4 damps the stiff bias chain until the bias lags by seconds (measured).
+  double initial_trust_region_radius = 1e10;
 };
 
 /// Global X_BO graph (SPEC 3.2).
@@ -85,7 +86,7 @@ struct GlobalGraphParams {
   /// Reference-frame factor 1-sigma [m]: the prism sigma plus the local estimate's own error, about 1 mm.
   double reference_sigma = 3e-3;
   /// Cauchy scale of the reference-frame factor in sigmas (robust against reflections).
-  double reference_cauchy_sigmas = 2.0;
+  double reference_cauchy_sigmas = 1.0;
   /// Identity between factor: drift of O per sqrt(second), rotation [rad/sqrt(s)] and translation
   /// [m/sqrt(s)]. Default: the T265's 1 % of distance at 0.1 m/s (1 mm/s) and 0.005 deg/s of yaw drift,
   /// spread as a random walk.

@@ -17,10 +17,6 @@ void ImuPreintegration::integrate(const Eigen::Vector3d& accel_I, const Eigen::V
   propagate(samples_.back());
 }
 
-namespace {
-
-// N(phi) = int_0^1 (1 - s) Exp(s phi) ds, the double integral of the rotation over one step:
-// I/2 + (theta - sin theta)/theta^3 hat(phi) + (theta^2/2 - 1 + cos theta)/theta^4 hat(phi)^2.
 Eigen::Matrix3d double_integral_so3(const Eigen::Vector3d& phi) {
   const double t2 = phi.squaredNorm();
   const Eigen::Matrix3d H = hat(phi);
@@ -36,8 +32,6 @@ Eigen::Matrix3d double_integral_so3(const Eigen::Vector3d& phi) {
   }
   return 0.5 * Eigen::Matrix3d::Identity() + c1 * H + c2 * H * H;
 }
-
-}  // namespace
 
 void ImuPreintegration::propagate(const Sample& s) {
   const double dt = s.dt;

@@ -52,6 +52,10 @@ struct ImuBias {
   static ImuBias from_vector(const Vector6& v) { return ImuBias{v.head<3>(), v.tail<3>()}; }
 };
 
+/// N(phi) = int_0^1 (1 - s) Exp(s phi) ds = I/2 + (theta - sin theta)/theta^3 hat(phi)
+///          + (theta^2/2 - 1 + cos theta)/theta^4 hat(phi)^2: the double integral of a steady rotation.
+Eigen::Matrix3d double_integral_so3(const Eigen::Vector3d& phi);
+
 class ImuPreintegration {
  public:
   ImuPreintegration() = default;

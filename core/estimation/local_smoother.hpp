@@ -1,0 +1,145 @@
+#pragma once
+// The local fixed-lag smoother (SPEC 3.1): X_OI, v_OI_O and the IMU biases from IMU, VIO and prism
+// displacements, on Ceres, with no clock of its own (every input carries its stamp).
+//
+// Graph: nodes x_k = [R_OI, p_OI, v_OI_O, b_a, b_g] (paper Eq. 1); between consecutive nodes an IMU factor
+// (Forster Eq. 45) and a bias random-walk factor; VIO between factors linking the nodes of consecutive VIO
+// samples; prism displacement factors linking the nodes of consecutive prism samples (rotated into O
+// with the latest global R_BO); a linear prior carrying what left the window (marginalization.hpp).
+// Node layout (LocalGraphMode): paper mode puts a node at every IMU stamp and attaches a measurement to the
+// nearest one (the paper's "two states closest in time"); keyframe mode puts nodes exactly at measurement
+// stamps (splitting the IMU interval a late measurement falls into) and at least one per optimization
+// period, so it needs no time approximation at all.
+//
+// update() optimizes (warm started from the previous solution, the Problem kept alive between updates),
+// re-integrates IMU factors whose bias estimate moved beyond the threshold, then marginalizes the nodes
+// older than the window. latest() is the newest node propagated with every IMU sample since: the 200 Hz
+// output between optimizations.
+//
+// Measurements: a sample newer than the latest IMU stamp waits until the IMU covers it; one older than the
+// oldest node in the window is rejected (counted by reason, RejectReason), as are duplicates, prism samples
+// before a global rotation is known and out-of-order IMU samples. Everything is deterministic for a given
+// input sequence (single-threaded Ceres, ordered containers).
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "core/common/measurements.hpp"
+#include "core/estimation/estimator_params.hpp"
+#include "core/estimation/imu_preintegration.hpp"
+#include "core/estimation/nav_state.hpp"
+#include "core/geometry/ceres_manifolds.hpp"
+#include "core/geometry/frame_chain.hpp"
+
+namespace plumbline::estimation {
+
+class LinearPrior;
+class ImuFactor;
+
+enum class RejectReason : int {
+  kTooOld = 0,           ///< older than the oldest node of the window (already marginalized)
+  kDuplicate,            ///< same stamp as an accepted sample of the same sensor
+  kOutOfOrderImu,        ///< IMU stamp not after the previous one
+  kNoGlobalRotation,     ///< prism sample before the global graph provided R_BO
+  kNotInitialized,       ///< before the first VIO sample defined the first node
+  kCount,
+};
+constexpr int kNumRejectReasons = static_cast<int>(RejectReason::kCount);
+
+struct SolveReport {
+  int iterations = 0;
+  double solver_time_s = 0.0;  ///< as reported by Ceres's own summary
+  int nodes = 0;
+  int marginalized = 0;
+  bool converged = false;
+};
+
+class LocalSmoother {
+ public:
+  LocalSmoother(const ImuNoiseParams& imu, const LocalSmootherParams& params,
+                const geometry::RobotExtrinsics& extrinsics);
+  ~LocalSmoother();
+  LocalSmoother(const LocalSmoother&) = delete;
+  LocalSmoother& operator=(const LocalSmoother&) = delete;
+
+  bool add_imu(const ImuSample& sample);
+  bool add_vio(const VioSample& sample);
+  /// `R_BO` is the latest global rotation, nullopt while the global graph has none (then rejected).
+  bool add_prism(const PrismSample& sample, const std::optional<Eigen::Matrix3d>& R_BO);
+
+  /// One optimization and marginalization step (the caller runs it at 30 Hz).
+  SolveReport update();
+  /// Optimizes with the given options instead of the configured ones (benchmarks, the equivalence test).
+  SolveReport update_with(const ceres::Solver::Options& options);
+
+  bool initialized() const { return !nodes_.empty(); }
+  /// The newest state propagated to the latest IMU stamp. Requires initialized().
+  NavState latest() const;
+  /// The estimate at `t` inside the window (the node before it propagated with the IMU), else nullopt.
+  std::optional<NavState> state_at(TimeNs t) const;
+  /// States of every node in the window, oldest first.
+  std::vector<NavState> window() const;
+
+  const std::array<std::int64_t, kNumRejectReasons>& rejected() const { return rejected_; }
+  int num_nodes() const { return static_cast<int>(nodes_.size()); }
+  ceres::Problem& problem() { return *problem_; }
+  const LocalSmootherParams& params() const { return params_; }
+
+ private:
+  struct Node;
+  struct Link;
+  struct Pending {
+    TimeNs t_ns;
+    int kind;  // 0 VIO, 1 prism
+    VioSample vio;
+    PrismSample prism;
+    Eigen::Matrix3d R_BO;
+  };
+
+  Node* node_at(TimeNs t);
+  Node* insert_node(TimeNs t);
+  void link(Node* from, Node* to);
+  void unlink(Node* from);
+  void integrate_imu(TimeNs t0, TimeNs t1, ImuPreintegration* pre) const;
+  NavState propagate_to(NavState state, TimeNs t) const;
+  TimeNs latest_imu_ns() const { return imu_buffer_.empty() ? 0 : imu_buffer_.back().t_ns; }
+  ceres::Solver::Options solver_options() const;
+  NavState node_state(const Node& n) const;
+  void initialize(const VioSample& sample);
+  bool accept_or_wait(TimeNs t, int kind, const VioSample* vio, const PrismSample* prism,
+                      const Eigen::Matrix3d& R_BO);
+  bool process_vio(const VioSample& sample);
+  bool process_prism(const PrismSample& sample, const Eigen::Matrix3d& R_BO);
+  void process_pending();
+  void marginalize_old();
+  void reject(RejectReason r) { ++rejected_[static_cast<int>(r)]; }
+
+  ImuNoiseParams imu_;
+  LocalSmootherParams params_;
+  geometry::RobotExtrinsics extrinsics_;
+  geometry::PoseManifold pose_manifold_;
+  std::unique_ptr<ceres::Problem> problem_;
+  std::deque<ImuSample> imu_buffer_;
+  std::deque<std::unique_ptr<Node>> nodes_;
+  std::vector<Pending> pending_;
+  struct MeasurementFactor {
+    ceres::ResidualBlockId id;
+    const Node* a;
+    const Node* b;
+  };
+  std::vector<MeasurementFactor> measurement_factors_;
+  std::map<TimeNs, std::pair<geometry::RigidTransform, const Node*>> vio_samples_;
+  std::map<TimeNs, std::pair<Eigen::Vector3d, const Node*>> prism_samples_;
+  ceres::ResidualBlockId prior_id_ = nullptr;
+  std::array<std::int64_t, kNumRejectReasons> rejected_{};
+};
+
+}  // namespace plumbline::estimation

@@ -1,0 +1,104 @@
+// The estimator's hot paths: one IMU sample of preintegration, one 30 Hz local update on a full 0.5 s
+// window (paper and keyframe layouts, and paper layout with Ceres's stock options), one 5 Hz global update
+// on a full 20 s window. Each update is fed the 1/30 s (1/5 s) of synthetic data that precedes it, outside
+// the timed region, so the window moves exactly as in flight.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "core/estimation/imu_preintegration.hpp"
+#include "core/estimation/local_smoother.hpp"
+#include "tests/support/synthetic_flight.hpp"
+
+namespace {
+
+using namespace plumbline;
+using namespace plumbline::estimation;
+using plumbline::testing::SensorEvent;
+
+void BM_ImuPreintegrate(benchmark::State& state) {
+  ImuPreintegration pre(ImuNoiseParams{}, ImuBias{});
+  const Eigen::Vector3d a(0.1, -0.2, 9.8);
+  const Eigen::Vector3d w(0.01, 0.02, -0.03);
+  int n = 0;
+  for (auto _ : state) {
+    pre.integrate(a, w, 0.005);
+    if (++n == 100) {  // a keyframe interval's worth, then start over (keeps the sample store bounded)
+      state.PauseTiming();
+      pre = ImuPreintegration(ImuNoiseParams{}, ImuBias{});
+      n = 0;
+      state.ResumeTiming();
+    }
+  }
+}
+BENCHMARK(BM_ImuPreintegrate);
+
+const plumbline::testing::SyntheticFlight& bench_flight() {
+  static const plumbline::testing::SyntheticFlight flight = [] {
+    plumbline::testing::StreamParams streams;
+    streams.duration_s = 120.0;
+    return plumbline::testing::SyntheticFlight({}, {}, streams);
+  }();
+  return flight;
+}
+
+struct LocalFeeder {
+  explicit LocalFeeder(LocalGraphMode mode) {
+    LocalSmootherParams params;
+    params.mode = mode;
+    smoother = std::make_unique<LocalSmoother>(ImuNoiseParams{}, params, bench_flight().extrinsics());
+  }
+  /// Feeds events up to the next update time; false when the flight is over.
+  bool feed() {
+    const auto& events = bench_flight().events();
+    next_update += kNsPerSecond / 30;
+    while (index < events.size() && events[index].arrival_ns < next_update) {
+      const SensorEvent& e = events[index++];
+      if (e.kind == SensorEvent::Kind::kImu) smoother->add_imu(e.imu);
+      if (e.kind == SensorEvent::Kind::kVio) smoother->add_vio(e.vio);
+      if (e.kind == SensorEvent::Kind::kPrism) {
+        smoother->add_prism(e.prism, bench_flight().X_BO(e.prism.t_ns).rotation());
+      }
+    }
+    return index < events.size();
+  }
+  std::unique_ptr<LocalSmoother> smoother;
+  std::size_t index = 0;
+  TimeNs next_update = 0;
+};
+
+void local_update(benchmark::State& state, LocalGraphMode mode, bool stock) {
+  auto feeder = std::make_unique<LocalFeeder>(mode);
+  for (int i = 0; i < 45; ++i) {  // 1.5 s: a full window, marginalization running
+    feeder->feed();
+    feeder->smoother->update();
+  }
+  const ceres::Solver::Options stock_options;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (!feeder->feed()) {
+      feeder = std::make_unique<LocalFeeder>(mode);
+      for (int i = 0; i < 45; ++i) {
+        feeder->feed();
+        feeder->smoother->update();
+      }
+      feeder->feed();
+    }
+    state.ResumeTiming();
+    if (stock) {
+      benchmark::DoNotOptimize(feeder->smoother->update_with(stock_options));
+    } else {
+      benchmark::DoNotOptimize(feeder->smoother->update());
+    }
+  }
+  state.counters["nodes"] = feeder->smoother->num_nodes();
+}
+
+void BM_LocalSmootherUpdate_paper(benchmark::State& state) { local_update(state, LocalGraphMode::kPaper, false); }
+void BM_LocalSmootherUpdate_keyframe(benchmark::State& state) { local_update(state, LocalGraphMode::kKeyframe, false); }
+void BM_LocalSmootherUpdate_paper_stock(benchmark::State& state) { local_update(state, LocalGraphMode::kPaper, true); }
+BENCHMARK(BM_LocalSmootherUpdate_paper)->Name("BM_LocalSmootherUpdate/paper")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalSmootherUpdate_keyframe)->Name("BM_LocalSmootherUpdate/keyframe")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalSmootherUpdate_paper_stock)->Name("BM_LocalSmootherUpdate/paper_stock")->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -1,0 +1,129 @@
+// The local smoother on synthetic flights: accuracy in O, dropouts, steps on return, rejections.
+#include "core/estimation/local_smoother.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/synthetic_flight.hpp"
+
+namespace plumbline::estimation {
+namespace {
+
+using plumbline::testing::Interval;
+using plumbline::testing::SensorEvent;
+using plumbline::testing::StreamParams;
+using plumbline::testing::SyntheticFlight;
+
+struct RunResult {
+  double rms_position = 0.0;
+  double max_position = 0.0;
+  double max_yaw_deg = 0.0;
+  std::vector<std::pair<double, double>> error_over_time;  // (t, |p error|) at each update
+  std::vector<std::pair<double, double>> step_at_update;   // (t, |latest after - latest before|)
+};
+
+RunResult run_local(const SyntheticFlight& flight, LocalSmootherParams params, double duration_s = 1e9,
+                    bool use_prism = true) {
+  LocalSmoother smoother(ImuNoiseParams{}, params, flight.extrinsics());
+  RunResult out;
+  TimeNs next_update = params.update_period_ns;
+  double sum2 = 0.0;
+  int n = 0;
+  for (const SensorEvent& e : flight.events()) {
+    if (to_seconds(e.arrival_ns) > duration_s) break;
+    while (e.arrival_ns >= next_update) {
+      if (smoother.initialized()) {
+        const NavState before = smoother.latest();
+        smoother.update();
+        const NavState after = smoother.latest();
+        out.step_at_update.emplace_back(to_seconds(next_update),
+                                        (after.X_OI.translation() - before.X_OI.translation()).norm());
+        const geometry::RigidTransform truth = flight.X_OI(after.t_ns);
+        const double err = (after.X_OI.translation() - truth.translation()).norm();
+        const Eigen::Matrix3d dR = truth.rotation().transpose() * after.X_OI.rotation();
+        out.max_yaw_deg = std::max(out.max_yaw_deg, std::abs(std::atan2(dR(1, 0), dR(0, 0))) * 180.0 / M_PI);
+        out.error_over_time.emplace_back(to_seconds(after.t_ns), err);
+        sum2 += err * err;
+        ++n;
+        out.max_position = std::max(out.max_position, err);
+      }
+      next_update += params.update_period_ns;
+    }
+    switch (e.kind) {
+      case SensorEvent::Kind::kImu:
+        smoother.add_imu(e.imu);
+        break;
+      case SensorEvent::Kind::kVio:
+        smoother.add_vio(e.vio);
+        break;
+      case SensorEvent::Kind::kPrism:
+        if (use_prism) smoother.add_prism(e.prism, flight.X_BO(e.prism.t_ns).rotation());
+        break;
+    }
+  }
+  out.rms_position = std::sqrt(sum2 / std::max(n, 1));
+  return out;
+}
+
+double error_at(const RunResult& r, double t) {
+  for (const auto& [tt, e] : r.error_over_time) {
+    if (tt >= t) return e;
+  }
+  return r.error_over_time.back().second;
+}
+
+double max_step_between(const RunResult& r, double t0, double t1) {
+  double m = 0.0;
+  for (const auto& [t, s] : r.step_at_update) {
+    if (t >= t0 && t <= t1) m = std::max(m, s);
+  }
+  return m;
+}
+
+TEST(LocalSmoother, NoiseFreeFlightIsTrackedToMicrometers) {
+  StreamParams streams;
+  streams.duration_s = 10.0;
+  streams.noise_free = true;
+  const SyntheticFlight flight({}, {}, streams);
+  const RunResult r = run_local(flight, LocalSmootherParams{});
+  std::printf("noise-free keyframe: rms %.2e m, max %.2e m\n", r.rms_position, r.max_position);
+  EXPECT_LT(r.max_position, 1e-4);
+}
+
+TEST(LocalSmoother, NoiseFreeFlightWithoutPrismIsTrackedToMicrometers) {
+  StreamParams streams;
+  streams.duration_s = 10.0;
+  streams.noise_free = true;
+  const SyntheticFlight flight({}, {}, streams);
+  const RunResult r = run_local(flight, LocalSmootherParams{}, 1e9, false);
+  std::printf("noise-free keyframe without prism: rms %.2e m, max %.2e m\n", r.rms_position, r.max_position);
+  EXPECT_LT(r.max_position, 1e-4);
+}
+
+TEST(LocalSmoother, KeyframeFlightWithTableOneNoise) {
+  StreamParams streams;
+  streams.duration_s = 60.0;
+  streams.prism_dropouts = {{20.0, 25.0}};
+  streams.vio_dropouts = {{40.0, 42.0}};
+  const SyntheticFlight flight({}, {}, streams);
+  const RunResult r = run_local(flight, LocalSmootherParams{});
+  const double prism_growth = error_at(r, 25.0) - error_at(r, 20.0);
+  const double vio_growth = error_at(r, 42.0) - error_at(r, 40.0);
+  const double step_prism_return = max_step_between(r, 25.0, 26.0);
+  const double step_vio_return = max_step_between(r, 42.0, 43.0);
+  std::printf("  typical step per update with all sensors (10-20 s): max %.3f mm\n", max_step_between(r, 10.0, 20.0) * 1e3);
+  std::printf("keyframe 60 s: position error in O rms %.2f mm, max %.2f mm, max yaw %.3f deg\n",
+              r.rms_position * 1e3, r.max_position * 1e3, r.max_yaw_deg);
+  std::printf("  5 s prism dropout: error growth %.2f mm; max step on return %.3f mm\n", prism_growth * 1e3,
+              step_prism_return * 1e3);
+  std::printf("  2 s VIO dropout: error growth %.2f mm; max step on return %.3f mm\n", vio_growth * 1e3,
+              step_vio_return * 1e3);
+  EXPECT_LT(r.rms_position, 0.05);
+  EXPECT_LT(step_prism_return, 1e-3);
+  EXPECT_LT(step_vio_return, 1e-3);
+}
+
+}  // namespace
+}  // namespace plumbline::estimation
