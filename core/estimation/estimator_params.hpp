@@ -50,9 +50,11 @@ struct LocalSmootherParams {
   /// Optimization period [ns]: 30 Hz (paper).
   TimeNs update_period_ns = kNsPerSecond / 30;
   /// VIO between factor 1-sigma per frame pair: rotation [rad] and translation [m]. Default: the T265's
-  /// frame-to-frame jitter (about 1 mm, 1 mrad), which dominates its 1 % of distance drift per frame.
-  double vio_sigma_rotation = 1e-3;
-  double vio_sigma_translation = 1e-3;
+  /// 1 % of distance drift over one frame at 0.5 m/s (0.17 mm) plus its sub-millimeter frame jitter. The
+  /// factors are modeled independent, so this sigma random-walks: 1 mrad per pair would let the yaw wander
+  /// by 1.7 deg in 30 s (measured on the synthetic flight), far more than a T265 drifts.
+  double vio_sigma_rotation = 2e-4;
+  double vio_sigma_translation = 2e-4;
   /// Huber threshold of the VIO factor in sigmas (robust against VIO glitches). Default: 3 sigma.
   double vio_huber_sigmas = 3.0;
   /// Total-station 1-sigma per measurement [m]: 1.5 mm pointing plus 0.4 mrad beam divergence at a
@@ -85,7 +87,8 @@ struct GlobalGraphParams {
   TimeNs update_period_ns = kNsPerSecond / 5;
   /// Reference-frame factor 1-sigma [m]: the prism sigma plus the local estimate's own error, about 1 mm.
   double reference_sigma = 3e-3;
-  /// Cauchy scale of the reference-frame factor in sigmas (robust against reflections).
+  /// Cauchy scale of the reference-frame factor in sigmas (robust against reflections): 1 sigma keeps a
+  /// 10 cm reflection below 0.25 mm at the pen tip (tests/core/estimation), the converged residuals near L2.
   double reference_cauchy_sigmas = 1.0;
   /// Identity between factor: drift of O per sqrt(second), rotation [rad/sqrt(s)] and translation
   /// [m/sqrt(s)]. Default: the T265's 1 % of distance at 0.1 m/s (1 mm/s) and 0.005 deg/s of yaw drift,

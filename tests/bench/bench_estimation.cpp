@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "core/estimation/global_graph.hpp"
 #include "core/estimation/imu_preintegration.hpp"
 #include "core/estimation/local_smoother.hpp"
 #include "tests/support/synthetic_flight.hpp"
@@ -100,5 +101,48 @@ void BM_LocalSmootherUpdate_paper_stock(benchmark::State& state) { local_update(
 BENCHMARK(BM_LocalSmootherUpdate_paper)->Name("BM_LocalSmootherUpdate/paper")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalSmootherUpdate_keyframe)->Name("BM_LocalSmootherUpdate/keyframe")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalSmootherUpdate_paper_stock)->Name("BM_LocalSmootherUpdate/paper_stock")->Unit(benchmark::kMillisecond);
+
+// The global graph fed with the flight's prism samples matched with the true local state (the local
+// smoother is not what this measures); each update follows 1/5 s of measurements.
+struct GlobalFeeder {
+  GlobalFeeder() : graph(std::make_unique<GlobalGraph>(GlobalGraphParams{})) {}
+  bool feed() {
+    const auto& flight = bench_flight();
+    const auto& events = flight.events();
+    next_update += kNsPerSecond / 5;
+    while (index < events.size() && events[index].arrival_ns < next_update) {
+      const SensorEvent& e = events[index++];
+      if (e.kind != SensorEvent::Kind::kPrism) continue;
+      graph->add(e.prism.t_ns, e.prism.p_BP, flight.X_OI(e.prism.t_ns) * flight.extrinsics().p_IP);
+    }
+    return index < events.size();
+  }
+  std::unique_ptr<GlobalGraph> graph;
+  std::size_t index = 0;
+  TimeNs next_update = 0;
+};
+
+void BM_GlobalUpdate(benchmark::State& state) {
+  auto feeder = std::make_unique<GlobalFeeder>();
+  auto warm_up = [&] {
+    for (int i = 0; i < 5 * 25; ++i) {  // 25 s: a full 20 s window, marginalization running
+      feeder->feed();
+      feeder->graph->update();
+    }
+  };
+  warm_up();
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (!feeder->feed()) {
+      feeder = std::make_unique<GlobalFeeder>();
+      warm_up();
+      feeder->feed();
+    }
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(feeder->graph->update());
+  }
+  state.counters["nodes"] = feeder->graph->num_nodes();
+}
+BENCHMARK(BM_GlobalUpdate)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -78,8 +78,8 @@ struct SensorNoise {
   Eigen::Vector3d gyro_bias{0.004, -0.003, 0.002};   ///< turn-on [rad/s] (Table 1: up to 8.7e-3)
   Eigen::Vector3d accel_bias{0.05, -0.04, 0.08};     ///< turn-on [m/s^2] (Table 1: up to 0.196)
   // VIO: per-sample jitter and the drift of O (random walk densities plus constant rates).
-  double vio_jitter_rotation = 3e-4;     ///< [rad]
-  double vio_jitter_translation = 3e-4;  ///< [m]
+  double vio_jitter_rotation = 5e-5;     ///< [rad]
+  double vio_jitter_translation = 1e-4;  ///< [m]
   double drift_yaw_rate = 1e-4;          ///< [rad/s]
   double drift_yaw_walk = 5e-5;          ///< [rad/sqrt(s)]
   Eigen::Vector3d drift_translation_rate{5e-4, -3e-4, 0.0};  ///< [m/s]
