@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "service/cli/experiment_command.hpp"
+#include "service/cli/mission_command.hpp"
 #include "service/cli/plan_command.hpp"
 
 int main(int argc, char** argv) {
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   plumbline::cli::add_plan_command(app);
   plumbline::cli::add_experiment_command(app);
+  plumbline::cli::add_mission_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -1,0 +1,126 @@
+#include "service/cli/mission_command.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "config/scenario_config.hpp"
+#include "missions/plan/plan_format.hpp"
+#include "service/runtime/lockstep_mission.hpp"
+
+namespace plumbline::cli {
+namespace {
+
+struct MissionOptions {
+  std::string plan;
+  std::string format;
+  std::string columns;
+  std::string scenario = "missions/scenarios/default.json";
+  std::uint64_t seed = 1;
+  std::string report;
+  std::string stakeout;
+  std::string state = "perfect";
+  double max_time = 3600.0;
+  bool quiet = false;
+};
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw CLI::Error("io", "cannot write " + path, 2);
+  out << text;
+}
+
+int run(const MissionOptions& o) {
+  std::optional<missions::PlanFormat> format;
+  if (!o.format.empty()) format = missions::plan_format_from_name(o.format);
+  missions::PlanParseOptions parse;
+  if (!o.columns.empty()) parse.columns = o.columns;
+  drivers::sim::Scenario scenario = config::load_scenario(o.scenario);
+  scenario.seed = o.seed;
+  parse.workspace = missions::Workspace{{0.0, 0.0}, {scenario.room.length_x, scenario.room.length_y},
+                                        0.0, scenario.ceiling.height};
+  const missions::PlanParseResult parsed = missions::parse_plan_file(o.plan, format, parse);
+  for (const missions::PlanIssue& e : parsed.errors) std::cerr << missions::format_issue(o.plan, e) << "\n";
+  if (!parsed.ok()) return 2;
+
+  runtime::LockstepOptions options;
+  options.params.extrinsics = scenario.cad_extrinsics;
+  options.params.p_B_station = scenario.station;
+  options.perfect_state = o.state == "perfect";
+  options.max_sim_time = o.max_time;
+  if (!o.quiet) {
+    options.progress = [](const runtime::CycleRecord& r) {
+      std::fprintf(stderr, "\r[t=%7.1f s] %-12s error %6.2f mm   ", to_seconds(r.t_ns),
+                   std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.tool_error * 1e3);
+    };
+  }
+  const runtime::LockstepResult result = runtime::run_lockstep_mission("sim-" + std::to_string(o.seed), *parsed.plan,
+                                                                       scenario, options);
+  if (!o.quiet) std::fprintf(stderr, "\n");
+
+  const missions::StakeoutSummary& s = result.report.summary;
+  const double points_per_hour = result.flight_time > 0 ? 3600.0 * static_cast<double>(s.in + s.out) / result.flight_time : 0.0;
+  nlohmann::json transitions = nlohmann::json::array();
+  for (const missions::Transition& t : result.transitions) {
+    transitions.push_back({{"t_s", to_seconds(t.t_ns)}, {"from", missions::phase_name(t.from)},
+                           {"to", missions::phase_name(t.to)}, {"reason", t.reason}});
+  }
+  const nlohmann::json report = {
+      {"mission_id", result.report.mission_id},
+      {"plan", o.plan},
+      {"scenario", o.scenario},
+      {"seed", o.seed},
+      {"state", o.state},
+      {"finished", result.finished},
+      {"end_reason", result.end_reason},
+      {"sim_time_s", result.sim_time},
+      {"wall_time_s", result.wall_time},
+      {"real_time_factor", result.wall_time > 0 ? result.sim_time / result.wall_time : 0.0},
+      {"flight_time_s", result.flight_time},
+      {"points_per_hour", points_per_hour},
+      {"transitions", transitions},
+      {"stakeout", nlohmann::json::parse(missions::stakeout_to_json(result.report))},
+  };
+  if (!o.report.empty()) write_file(o.report, report.dump(2) + "\n");
+  if (!o.stakeout.empty()) write_file(o.stakeout, missions::stakeout_to_csv(result.report));
+  std::printf("%s: %zu points: %zu IN, %zu OUT, %zu SKIPPED, %zu FAILED, %zu PENDING; believed offset mean %.2f mm",
+              result.finished ? "mission ended" : "mission did not end", s.total, s.in, s.out, s.skipped, s.failed,
+              s.pending, s.offset_mean * 1e3);
+  if (s.true_offset_mean) std::printf(", true offset mean %.2f mm", *s.true_offset_mean * 1e3);
+  std::printf("; %.0f s simulated in %.1f s (%.0fx real time), %.0f points/hour\n", result.sim_time, result.wall_time,
+              result.wall_time > 0 ? result.sim_time / result.wall_time : 0.0, points_per_hour);
+  if (!result.finished) {
+    std::cerr << "the mission did not end within " << o.max_time << " s of sensor time: " << result.end_reason << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_mission_command(CLI::App& app) {
+  auto o = std::make_shared<MissionOptions>();
+  CLI::App* cmd = app.add_subcommand("mission", "fly a whole mission against the mock robot in lock-step");
+  cmd->add_option("--plan", o->plan, "plan file (json, csv, landxml, dxf)")->required();
+  cmd->add_option("--format", o->format, "plan format (default: from the extension)")
+      ->check(CLI::IsMember({"json", "csv", "landxml", "dxf"}));
+  cmd->add_option("--columns", o->columns, "CSV column order, e.g. PENZD");
+  cmd->add_option("--scenario", o->scenario, "scenario file")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "random seed of the mock robot")->required();
+  cmd->add_option("--report", o->report, "mission report (JSON) to write");
+  cmd->add_option("--stakeout", o->stakeout, "stake-out report (CSV) to write");
+  cmd->add_option("--state", o->state,
+                  "state source: perfect (ground truth, the paper's motion capture)")
+      ->check(CLI::IsMember({"perfect"}))
+      ->capture_default_str();
+  cmd->add_option("--max-time", o->max_time, "sensor-time limit [s]")->capture_default_str();
+  cmd->add_flag("--quiet", o->quiet, "no progress line on stderr");
+  cmd->callback([o] {
+    const int rc = run(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace plumbline::cli

@@ -1,0 +1,84 @@
+#include "service/runtime/lockstep_mission.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "drivers/sim/mock_robot.hpp"
+#include "service/runtime/perfect_state_source.hpp"
+
+namespace plumbline::runtime {
+
+std::vector<missions::TargetState> targets_of(const missions::Plan& plan) {
+  std::vector<missions::TargetState> targets;
+  for (const missions::PlanPoint& p : plan.points) {
+    missions::TargetState t;
+    t.id = p.id;
+    t.p_B = p.p_B;
+    t.has_z = p.has_z;
+    t.tolerance = p.tolerance;
+    targets.push_back(std::move(t));
+  }
+  return targets;
+}
+
+LockstepResult run_lockstep_mission(const std::string& mission_id, const missions::Plan& plan,
+                                    const drivers::sim::Scenario& scenario, const LockstepOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  drivers::sim::MockRobot robot(scenario);
+  PerfectStateSource perfect(robot);
+  StateSource& state = perfect;
+  MissionRuntime runtime(options.params, targets_of(plan), robot, state);
+
+  LockstepResult result;
+  const TimeNs period = robot.period();
+  const long steps_per_cycle = std::max<long>(1, options.params.control_period_ns / period);
+  const TimeNs end = robot.now() + from_seconds(options.max_sim_time);
+  TimeNs next_progress = robot.now();
+  TimeNs takeoff = -1, landing = -1;
+
+  // A first cycle so the sensors have spoken before the mission starts its preflight.
+  for (long k = 0; k < steps_per_cycle * 20; ++k) robot.step();
+  runtime.cycle();
+  const missions::CommandResult started = runtime.start();
+  if (!started.ok) {
+    result.end_reason = started.message;
+    return result;
+  }
+  while (robot.now() < end) {
+    for (long k = 0; k < steps_per_cycle; ++k) robot.step();
+    const CycleRecord& record = runtime.cycle();
+    for (missions::Transition& t : runtime.sequencer().take_transitions()) {
+      if (t.to == missions::Phase::kTakeoff && takeoff < 0) takeoff = t.t_ns;
+      if (t.to == missions::Phase::kDone) landing = t.t_ns;
+      result.transitions.push_back(std::move(t));
+    }
+    for (missions::MarkRecord& m : runtime.sequencer().take_marks()) result.marks.push_back(std::move(m));
+    if (options.progress && record.t_ns >= next_progress) {
+      options.progress(record);
+      next_progress = record.t_ns + kNsPerSecond;
+    }
+    if (runtime.finished()) {
+      result.finished = true;
+      break;
+    }
+  }
+  result.end_reason = runtime.sequencer().reason();
+
+  // The true position of each mark: the mock pen's record nearest in time to the believed mark.
+  std::vector<missions::TrueMark> truth;
+  for (const missions::MarkRecord& m : result.marks) {
+    const drivers::sim::Mark* best = nullptr;
+    for (const drivers::sim::Mark& real : robot.marks()) {
+      if (!best || std::abs(real.t_ns - m.t_ns) < std::abs(best->t_ns - m.t_ns)) best = &real;
+    }
+    if (best && std::abs(best->t_ns - m.t_ns) < kNsPerSecond) truth.push_back({m.target_id, best->p_B.head<2>()});
+  }
+  result.report =
+      missions::build_stakeout_report(mission_id, plan, runtime.sequencer().targets(), result.marks, truth);
+  result.sim_time = to_seconds(robot.now());
+  if (takeoff >= 0) result.flight_time = to_seconds((landing >= 0 ? landing : robot.now()) - takeoff);
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace plumbline::runtime

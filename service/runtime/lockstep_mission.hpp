@@ -1,0 +1,44 @@
+#pragma once
+// A whole mission against the mock robot in lock-step: one thread, deterministic for a seed, as fast as
+// the machine allows. The robot steps at its physics rate and the runtime cycles at 200 Hz of sensor
+// time. Used by `plumbline mission`, the experiments and the end-to-end tests.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "drivers/sim/scenario.hpp"
+#include "missions/plan/plan.hpp"
+#include "missions/report/stakeout_report.hpp"
+#include "service/runtime/mission_runtime.hpp"
+
+namespace plumbline::runtime {
+
+struct LockstepOptions {
+  RuntimeParams params;
+  /// Ground truth as the state (the paper's motion capture) instead of the estimator.
+  bool perfect_state = true;
+  /// Stop after this much sensor time even if the mission has not ended [s].
+  double max_sim_time = 3600.0;
+  /// Called about once per simulated second with the latest cycle (progress output).
+  std::function<void(const CycleRecord&)> progress;
+};
+
+struct LockstepResult {
+  bool finished = false;  ///< the mission reached DONE or IDLE
+  std::string end_reason;
+  missions::StakeoutReport report;
+  std::vector<missions::Transition> transitions;
+  std::vector<missions::MarkRecord> marks;
+  double sim_time = 0.0;   ///< [s]
+  double wall_time = 0.0;  ///< [s]
+  double flight_time = 0.0;  ///< takeoff to landing [s]
+};
+
+/// The targets of a plan, all pending.
+std::vector<missions::TargetState> targets_of(const missions::Plan& plan);
+
+LockstepResult run_lockstep_mission(const std::string& mission_id, const missions::Plan& plan,
+                                    const drivers::sim::Scenario& scenario, const LockstepOptions& options);
+
+}  // namespace plumbline::runtime

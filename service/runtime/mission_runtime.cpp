@@ -1,0 +1,142 @@
+#include "service/runtime/mission_runtime.hpp"
+
+#include <limits>
+
+namespace plumbline::runtime {
+namespace {
+
+constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max() / 4;
+
+TimeNs age(TimeNs now, TimeNs stamp) { return stamp < 0 ? kNever : now - stamp; }
+
+}  // namespace
+
+MissionRuntime::MissionRuntime(RuntimeParams params, std::vector<missions::TargetState> targets,
+                               drivers::RobotInterface& robot, StateSource& state)
+    : params_(std::move(params)),
+      robot_(robot),
+      state_(state),
+      sequencer_(params_.sequencer, std::move(targets)),
+      navigation_(params_.navigation, params_.extrinsics),
+      X_ST_rest_(Eigen::Vector3d(0.0, 0.0, params_.h_0)) {
+  X_ST_ = X_ST_rest_;
+}
+
+missions::CommandResult MissionRuntime::set_policy(std::string_view name, bool enabled) {
+  const missions::CommandResult r = sequencer_.set_policy(name, enabled);
+  if (r.ok) navigation_.set_forced_off(*rmp::policy_from_name(name), !enabled);
+  return r;
+}
+
+void MissionRuntime::take_samples() {
+  robot_.take_samples(batch_);
+  state_.add(batch_);
+  for (const ToolPoseSample& s : batch_.tool) {
+    if (s.t_ns >= tool_t_) {
+      tool_t_ = s.t_ns;
+      X_ST_ = s.X_ST;
+    }
+  }
+  for (const DepthSample& s : batch_.depth) {
+    if (s.t_ns >= depth_t_) {
+      depth_t_ = s.t_ns;
+      depth_ = s.distance;
+    }
+  }
+  for (const drivers::PenStateSample& s : batch_.pen) pen_extended_ = s.extended;
+  for (const PrismSample& s : batch_.prism) prism_t_ = std::max(prism_t_, s.t_ns);
+  for (const VioSample& s : batch_.vio) vio_t_ = std::max(vio_t_, s.t_ns);
+  for (const ImuSample& s : batch_.imu) imu_t_ = std::max(imu_t_, s.t_ns);
+}
+
+const CycleRecord& MissionRuntime::cycle() {
+  take_samples();
+  const TimeNs t = robot_.now();
+  const bool tool_fresh = age(t, tool_t_) <= params_.tool_stale_ns;
+  const bool depth_fresh = age(t, depth_t_) <= params_.depth_stale_ns;
+  const geometry::RigidTransform X_ST = tool_fresh ? X_ST_ : X_ST_rest_;
+  const StateEstimate est = state_.estimate(t, X_ST);
+
+  const geometry::RigidTransform X_BI = est.X_BO * est.X_OI;
+  const geometry::RigidTransform X_BT = geometry::pen_tip_in_building(est.X_BO, est.X_OI, params_.extrinsics, X_ST);
+  const double compression = tool_fresh ? std::max(0.0, params_.h_0 - X_ST_.translation().z()) : 0.0;
+  if (!home_known_) {
+    home_ = X_BI.translation();
+    home_known_ = true;
+  }
+
+  missions::SequencerInputs in;
+  in.t_ns = t;
+  in.p_BI = X_BI.translation();
+  in.p_BT = X_BT.translation();
+  in.spring_compression = compression;
+  in.pen_pressed = pen_extended_ && compression > params_.pen_contact_compression;
+  in.sigma_p_BT_xy = est.sigma_p_BT_xy;
+  in.sigma_yaw_BO = est.sigma_yaw_BO;
+  in.cov_p_BT_xy = est.cov_p_BT_xy;
+  in.prism_age_ns = age(t, prism_t_);
+  in.vio_age_ns = age(t, vio_t_);
+  in.sensors_ok = imu_t_ >= 0 && age(t, imu_t_) < 50 * kNsPerMillisecond && prism_t_ >= 0 && vio_t_ >= 0;
+  in.estimator_ok = est.healthy && est.initialized;
+  in.robot_link_ok = robot_link_ok_;
+  in.operator_link_ok = operator_link_ok_;
+  const Eigen::Vector3d v_B = est.X_BO.rotation() * est.v_OI_O;
+  in.landed = (in.p_BI.z() - home_.z()) < params_.landed_height && v_B.norm() < params_.landed_speed;
+
+  const missions::SequencerOutputs out = sequencer_.step(in);
+  if (out.phase != last_phase_) {
+    // Leaving contact or starting over: the end-effector's commanded velocity starts from rest.
+    if (!missions::is_contact_phase(out.phase)) navigation_.reset_end_effector();
+    last_phase_ = out.phase;
+  }
+
+  control::NavigationInputs nav;
+  nav.t_ns = t;
+  nav.X_OI = est.X_OI;
+  nav.v_OI_O = est.v_OI_O;
+  nav.w_OI_I = est.w_OI_I;
+  nav.X_BO = est.X_BO;
+  nav.X_ST = X_ST;
+  nav.has_tool_pose = tool_fresh;
+  nav.depth = depth_;
+  nav.has_depth = depth_fresh;
+  nav.p_B_station = params_.p_B_station;
+  nav.enabled = out.policies.mask();
+  if (out.target_index) nav.p_BT_target = sequencer_.targets()[*out.target_index].p_B;
+  if (out.base_goal.mode != missions::BaseGoal::Mode::kNone) {
+    nav.has_base_goal = true;
+    nav.p_OI_goal = est.X_BO.inverse() * out.base_goal.p_BI;
+    // In DEPTH_SERVO the goal holds x and y; depth servoing owns z.
+    nav.base_goal_z = !out.policies.on(rmp::PolicyId::kDepthServoing);
+  }
+  const control::NavigationOutput& nav_out = navigation_.step(nav);
+
+  if (out.motors_armed) {
+    robot_.apply(nav_out.base);
+    robot_.apply(nav_out.wheels);
+  } else {
+    // Motors off: hold the reference at the state, wheels still.
+    BaseReference hold;
+    hold.t_ns = t;
+    hold.X_OI = est.X_OI;
+    robot_.apply(hold);
+    robot_.apply(WheelSpeedCommand{t, {0.0, 0.0, 0.0}});
+    navigation_.reset_base_reference(est.X_OI, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  robot_.apply(PenCommand{t, out.pen_extend});
+
+  record_.t_ns = t;
+  record_.sequencer = out;
+  record_.navigation = &nav_out;
+  record_.state = est;
+  record_.p_BT = in.p_BT;
+  record_.tool_error = out.target_index
+                           ? (in.p_BT - sequencer_.targets()[*out.target_index].p_B).head<2>().norm()
+                           : 0.0;
+  record_.compression = compression;
+  record_.prism_age_ns = in.prism_age_ns;
+  record_.vio_age_ns = in.vio_age_ns;
+  return record_;
+}
+
+}  // namespace plumbline::runtime

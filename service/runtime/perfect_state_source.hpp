@@ -1,0 +1,28 @@
+#pragma once
+// Ground truth from the mock robot as the state: the paper's motion-capture setup of the design
+// validation (E1), and the way to test navigation apart from estimation. Zero uncertainty.
+
+#include "drivers/sim/mock_robot.hpp"
+#include "service/runtime/state_source.hpp"
+
+namespace plumbline::runtime {
+
+class PerfectStateSource final : public StateSource {
+ public:
+  explicit PerfectStateSource(const drivers::sim::MockRobot& robot) : robot_(robot) {}
+  void add(const drivers::SensorBatch&) override {}
+  StateEstimate estimate(TimeNs, const geometry::RigidTransform&) override {
+    StateEstimate s;
+    s.X_BO = robot_.X_BO();
+    s.X_OI = robot_.X_OI();
+    const drivers::sim::BodyState& body = robot_.base_state();
+    s.v_OI_O = s.X_BO.rotation().transpose() * body.v_BI_B;
+    s.w_OI_I = body.w_BI_I;
+    return s;
+  }
+
+ private:
+  const drivers::sim::MockRobot& robot_;
+};
+
+}  // namespace plumbline::runtime
