@@ -42,6 +42,7 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
   p.p_BT_target = in.p_BT_target;
   p.p_B_station = in.p_B_station;
   p.v_ee_B = end_effector_.velocity_B().head<2>();
+  p.spring_tare = in.spring_tare;
 
   const rmp::PolicyParams& pp = params_.policies;
   std::array<rmp::PolicyValue, rmp::kPolicyCount> values;

@@ -46,6 +46,8 @@ struct NavigationInputs {
   bool has_base_goal = false;
   Eigen::Vector3d p_OI_goal = Eigen::Vector3d::Zero();
   bool base_goal_z = true;
+  /// Spring compression under the platform's own weight [m] (rmp::PolicyInputs::spring_tare).
+  double spring_tare = 0.0;
 };
 
 /// The outputs of one cycle.

@@ -55,7 +55,7 @@ PolicyValue spring_loading(const PolicyInputs& in, const geometry::RobotExtrinsi
     return out;
   }
   // Raising the base along z_S by dz shortens p_ST's z by dz, so the compression grows by dz.
-  const double compression = p.unloaded_height - in.X_ST.translation().z();
+  const double compression = p.unloaded_height - in.X_ST.translation().z() - in.spring_tare;
   const double v_z_S = (out.R_XC * in.v_OI_O).z();
   out.task.f(kZ) = attractor_accel(p.set_point - compression, v_z_S, p.attractor);
   out.task.metric(kZ) = p.weight * std::exp(-p.decay * std::max(0.0, compression - p.set_point));

@@ -55,6 +55,9 @@ struct PolicyInputs {
   Eigen::Vector3d p_BT_target = Eigen::Vector3d::Zero();  ///< marking target in B [m]
   Eigen::Vector3d p_B_station = Eigen::Vector3d::Zero();  ///< total station in B [m]
   Eigen::Vector2d v_ee_B = Eigen::Vector2d::Zero();       ///< commanded planar EE velocity in B [m/s]
+  /// Compression of the free springs under the platform's own weight [m] (measured on the ground before
+  /// takeoff): spring loading counts the compression from there, as the sequencer does.
+  double spring_tare = 0.0;
 };
 
 /// One policy's value on its task space and the rotation of its Jacobian.

@@ -119,6 +119,7 @@ void MissionSequencer::enter(Phase to, TimeNs t_ns, std::string reason) {
   reason_ = std::move(reason);
   phase_start_ns_ = t_ns;
   settle_since_.reset();
+  unloaded_since_.reset();
   pen_pressed_at_.reset();
 }
 
@@ -134,6 +135,15 @@ bool MissionSequencer::in_contact() const {
   if (phase_ == Phase::kPaused) return paused_in_contact_;
   if (phase_ == Phase::kFailsafe) return fault_ == Fault::kPrismLost && is_contact_phase(fault_from_);
   return false;
+}
+
+bool MissionSequencer::contact_lost(TimeNs t_ns) {
+  if (compression_ >= 0.5 * params_.contact_compression) {
+    unloaded_since_.reset();
+    return false;
+  }
+  if (!unloaded_since_) unloaded_since_ = t_ns;
+  return t_ns - *unloaded_since_ >= params_.contact_lost_time;
 }
 
 bool MissionSequencer::settled(bool condition, TimeNs t_ns) {
@@ -307,7 +317,7 @@ void MissionSequencer::advance(const SequencerInputs& in) {
       break;
     }
     case Phase::kSpringLoad: {
-      if (compression_ < 0.5 * params_.contact_compression) {
+      if (contact_lost(t)) {
         enter(Phase::kDepthServo, t, "contact lost: approaching again");
       } else if (settled(std::abs(compression_ - params_.spring_setpoint) < params_.spring_band, t)) {
         enter(Phase::kNavigate, t, "springs loaded to " + mm(compression_));
@@ -322,7 +332,7 @@ void MissionSequencer::advance(const SequencerInputs& in) {
       const double error = (in.p_BT - target.p_B).head<2>().norm();
       const double sigma = std::max(in.sigma_p_BT_xy, params_.yaw_lever_arm * in.sigma_yaw_BO);
       const bool certain = !params_.gate_uncertainty || params_.sigma_gate_k * sigma <= target.tolerance;
-      if (compression_ < 0.5 * params_.contact_compression) {
+      if (contact_lost(t)) {
         enter(Phase::kDepthServo, t, "contact lost: approaching again");
       } else if (settled(error < params_.convergence_threshold && certain, t)) {
         enter(Phase::kMark, t, "converged: error " + mm(error) + ", 1-sigma " + mm(sigma));

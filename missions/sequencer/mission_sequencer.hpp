@@ -65,6 +65,8 @@ class MissionSequencer {
   std::optional<std::size_t> first_pending() const;
   bool in_contact() const;
   bool settled(bool condition, TimeNs t_ns);
+  /// The springs have stayed unloaded for contact_lost_time.
+  bool contact_lost(TimeNs t_ns);
   SequencerOutputs outputs(const SequencerInputs& in) const;
   Eigen::Vector3d transit_goal() const;
 
@@ -81,6 +83,7 @@ class MissionSequencer {
   bool operator_loss_handled_ = false;
   Phase fault_from_ = Phase::kIdle;
   std::optional<TimeNs> settle_since_;
+  std::optional<TimeNs> unloaded_since_;  ///< compression below half the contact threshold since
   std::optional<TimeNs> pen_pressed_at_;
   bool manual_mark_ = false;
   bool retry_after_retract_ = false;

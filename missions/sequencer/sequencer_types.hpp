@@ -27,12 +27,17 @@ struct SequencerParams {
   double transit_tolerance = 0.03;
   /// Contact is made when the springs are compressed this much [m] (above the tracker's 0.8 mm noise).
   double contact_compression = 0.003;
+  /// Contact counts as lost when the compression stays below half contact_compression this long (a
+  /// bounce on touching the ceiling is not a loss) [ns].
+  TimeNs contact_lost_time = 250 * kNsPerMillisecond;
   /// SPRING_LOAD ends when the compression is within this band of the set point [m] for settle_time.
   double spring_band = 0.003;
   double spring_setpoint = 0.015;  ///< c* [m], as the spring-loading policy (15 N on 1000 N/m)
   /// NAVIGATE ends when the believed pen-tip error stays below this [m] for settle_time (paper E2:
-  /// below 1 mm for all trials) and the estimate's uncertainty fits the point's tolerance.
-  double convergence_threshold = 0.0005;
+  /// below 1 mm for all trials) and the estimate's uncertainty fits the point's tolerance. The believed
+  /// tip comes low-pass filtered (RuntimeParams::tip_filter_time): single tool-camera samples carry
+  /// 0.5 mm of noise per axis.
+  double convergence_threshold = 0.001;
   TimeNs settle_time = 500 * kNsPerMillisecond;
   /// Gate marking on the estimate's uncertainty: sigma_gate_k x 1-sigma must fit the point's tolerance
   /// (ours; the paper's method has no such gate: set false for the `paper` configuration).

@@ -21,10 +21,23 @@ struct MissionOptions {
   std::uint64_t seed = 1;
   std::string report;
   std::string stakeout;
+  std::string trace;
   std::string state = "perfect";
   double max_time = 3600.0;
   bool quiet = false;
 };
+
+/// The policies that are on, as "a|b|c".
+std::string policy_list(const missions::PolicySet& set) {
+  std::string out;
+  for (int i = 0; i < rmp::kPolicyCount; ++i) {
+    const auto id = static_cast<rmp::PolicyId>(i);
+    if (!set.on(id)) continue;
+    if (!out.empty()) out += '|';
+    out += rmp::name_of(id);
+  }
+  return out;
+}
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path);
@@ -54,6 +67,23 @@ int run(const MissionOptions& o) {
     options.progress = [](const runtime::CycleRecord& r) {
       std::fprintf(stderr, "\r[t=%7.1f s] %-12s error %6.2f mm   ", to_seconds(r.t_ns),
                    std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.tool_error * 1e3);
+    };
+  }
+  std::ofstream trace;
+  if (!o.trace.empty()) {
+    trace.open(o.trace);
+    if (!trace) throw CLI::Error("io", "cannot write " + o.trace, 2);
+    trace << "t_s,phase,believed_x,believed_y,believed_z,true_x,true_y,true_z,target_error_mm,compression_mm,"
+             "base_x,base_y,base_z,policies\n";
+    options.trace = [&trace](const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
+      const Eigen::Vector3d p_true = robot.X_BT().translation();
+      const Eigen::Vector3d p_BI = robot.X_BI().translation();
+      char line[512];
+      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%s\n",
+                    to_seconds(r.t_ns), std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.p_BT.x(),
+                    r.p_BT.y(), r.p_BT.z(), p_true.x(), p_true.y(), p_true.z(), r.tool_error * 1e3,
+                    r.compression * 1e3, p_BI.x(), p_BI.y(), p_BI.z(), policy_list(r.sequencer.policies).c_str());
+      trace << line;
     };
   }
   const runtime::LockstepResult result = runtime::run_lockstep_mission("sim-" + std::to_string(o.seed), *parsed.plan,
@@ -111,6 +141,7 @@ void add_mission_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "random seed of the mock robot")->required();
   cmd->add_option("--report", o->report, "mission report (JSON) to write");
   cmd->add_option("--stakeout", o->stakeout, "stake-out report (CSV) to write");
+  cmd->add_option("--trace", o->trace, "flight log (CSV, one row per 200 Hz cycle, with the ground truth)");
   cmd->add_option("--state", o->state,
                   "state source: perfect (ground truth, the paper's motion capture)")
       ->check(CLI::IsMember({"perfect"}))

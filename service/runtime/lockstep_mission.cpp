@@ -53,6 +53,7 @@ LockstepResult run_lockstep_mission(const std::string& mission_id, const mission
       result.transitions.push_back(std::move(t));
     }
     for (missions::MarkRecord& m : runtime.sequencer().take_marks()) result.marks.push_back(std::move(m));
+    if (options.trace) options.trace(record, robot);
     if (options.progress && record.t_ns >= next_progress) {
       options.progress(record);
       next_progress = record.t_ns + kNsPerSecond;

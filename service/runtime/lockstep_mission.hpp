@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/sim/mock_robot.hpp"
 #include "drivers/sim/scenario.hpp"
 #include "missions/plan/plan.hpp"
 #include "missions/report/stakeout_report.hpp"
@@ -22,6 +23,8 @@ struct LockstepOptions {
   double max_sim_time = 3600.0;
   /// Called about once per simulated second with the latest cycle (progress output).
   std::function<void(const CycleRecord&)> progress;
+  /// Called after every cycle with the robot's ground truth (flight logs, experiments).
+  std::function<void(const CycleRecord&, const drivers::sim::MockRobot&)> trace;
 };
 
 struct LockstepResult {

@@ -1,5 +1,6 @@
 #include "service/runtime/mission_runtime.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace plumbline::runtime {
@@ -59,16 +60,33 @@ const CycleRecord& MissionRuntime::cycle() {
 
   const geometry::RigidTransform X_BI = est.X_BO * est.X_OI;
   const geometry::RigidTransform X_BT = geometry::pen_tip_in_building(est.X_BO, est.X_OI, params_.extrinsics, X_ST);
-  const double compression = tool_fresh ? std::max(0.0, params_.h_0 - X_ST_.translation().z()) : 0.0;
+  // The platform's own weight sags the springs by m g / k_z (about 3 mm on the paper's platform), as much
+  // on the ground as in hover: the reading on the ground before takeoff is the zero (a tare, as a scale).
+  const double raw_compression = params_.h_0 - X_ST_.translation().z();
+  const missions::Phase phase_before = sequencer_.phase();
+  if (tool_fresh && (phase_before == missions::Phase::kIdle || phase_before == missions::Phase::kPreflight)) {
+    ++tare_samples_;
+    compression_tare_ += (raw_compression - compression_tare_) / static_cast<double>(tare_samples_);
+  }
+  const double compression = tool_fresh ? std::max(0.0, raw_compression - compression_tare_) : 0.0;
   if (!home_known_) {
     home_ = X_BI.translation();
     home_known_ = true;
   }
 
+  // First-order low-pass of the believed tip; restarts after a gap (the first cycle, a stale tool pose).
+  if (filter_t_ < 0 || t - filter_t_ > params_.tool_stale_ns) {
+    p_BT_filtered_ = X_BT.translation();
+  } else {
+    const double a = std::min(1.0, to_seconds(t - filter_t_) / std::max(1e-6, params_.tip_filter_time));
+    p_BT_filtered_ += a * (X_BT.translation() - p_BT_filtered_);
+  }
+  filter_t_ = t;
+
   missions::SequencerInputs in;
   in.t_ns = t;
   in.p_BI = X_BI.translation();
-  in.p_BT = X_BT.translation();
+  in.p_BT = p_BT_filtered_;
   in.spring_compression = compression;
   in.pen_pressed = pen_extended_ && compression > params_.pen_contact_compression;
   in.sigma_p_BT_xy = est.sigma_p_BT_xy;
@@ -101,6 +119,7 @@ const CycleRecord& MissionRuntime::cycle() {
   nav.depth = depth_;
   nav.has_depth = depth_fresh;
   nav.p_B_station = params_.p_B_station;
+  nav.spring_tare = compression_tare_;
   nav.enabled = out.policies.mask();
   if (out.target_index) nav.p_BT_target = sequencer_.targets()[*out.target_index].p_B;
   if (out.base_goal.mode != missions::BaseGoal::Mode::kNone) {

@@ -33,6 +33,9 @@ struct RuntimeParams {
   TimeNs depth_stale_ns = 150 * kNsPerMillisecond;
   /// The pen counts as pressed when extended and the springs are compressed this much [m].
   double pen_contact_compression = 0.002;
+  /// Time constant of the low-pass filter on the believed pen tip the sequencer judges convergence and
+  /// records marks with [s]: averages the tool camera's 0.5 mm per-sample noise over about 20 samples.
+  double tip_filter_time = 0.15;
   /// Landed: base within this height of home and slower than landed_speed.
   double landed_height = 0.03;
   double landed_speed = 0.05;
@@ -44,7 +47,7 @@ struct CycleRecord {
   missions::SequencerOutputs sequencer;
   const control::NavigationOutput* navigation = nullptr;
   StateEstimate state;
-  Eigen::Vector3d p_BT = Eigen::Vector3d::Zero();  ///< believed pen tip
+  Eigen::Vector3d p_BT = Eigen::Vector3d::Zero();  ///< believed pen tip, low-pass filtered
   double tool_error = 0.0;                          ///< believed horizontal pen error to the target [m]
   double compression = 0.0;
   TimeNs prism_age_ns = 0;
@@ -90,11 +93,15 @@ class MissionRuntime {
   geometry::RigidTransform X_ST_rest_;
   TimeNs tool_t_ = -1, depth_t_ = -1, prism_t_ = -1, vio_t_ = -1, imu_t_ = -1;
   double depth_ = 0.0;
+  double compression_tare_ = 0.0;  ///< spring compression under the platform's weight, on the ground [m]
+  long tare_samples_ = 0;
   bool pen_extended_ = false;
   bool operator_link_ok_ = true;
   bool robot_link_ok_ = true;
   bool home_known_ = false;
   Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_BT_filtered_ = Eigen::Vector3d::Zero();
+  TimeNs filter_t_ = -1;
   missions::Phase last_phase_ = missions::Phase::kIdle;
 };
 
