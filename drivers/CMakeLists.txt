@@ -17,3 +17,9 @@ endforeach()
 plumbline_module(NAME scenario_config
   SOURCES ${CMAKE_SOURCE_DIR}/config/scenario_config.cpp
   PUBLIC_DEPS plumbline::plumbline_config plumbline::drivers_sim)
+
+# The mock robot as its own process on the DDS topics (plumbline-mock-robot): needs sim, dds and the
+# scenario loader above.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_host/CMakeLists.txt)
+  add_subdirectory(sim_host)
+endif()

@@ -1,0 +1,55 @@
+// plumbline-mock-robot: the mock robot as its own process on the robot link's DDS topics (SPEC 9), for
+// the service, the demo and the integration tests. SIGINT and SIGTERM stop it cleanly.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+
+#include "drivers/sim_host/mock_robot_process.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace plumbline::drivers::sim_host;
+  MockRobotProcessOptions o;
+  std::uint64_t seed = 0;
+  std::string on_loss = "land";
+  CLI::App app{"plumbline-mock-robot: the mock robot on the robot link's DDS topics, paced to the wall clock"};
+  app.add_option("--scenario", o.scenario_file, "scenario file (missions/scenarios/*.json)")->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--domain", o.domain_id, "DDS domain id")->required()->check(CLI::Range(0, 230));
+  auto* seed_option = app.add_option("--seed", seed, "random seed (default: the scenario's)");
+  app.add_option("--speed", o.speed, "sensor time per wall time (1 = real time)")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--dds-config", o.dds_config, "Cyclone DDS configuration")->capture_default_str()
+      ->check(CLI::ExistingFile);
+  app.add_option("--on-service-loss", on_loss, "what the robot does when the service goes: hold or land")
+      ->capture_default_str()->check(CLI::IsMember({"hold", "land"}));
+  app.add_option("--marks-out", o.marks_file, "append every true pen mark to this file (JSON lines)");
+  app.add_option("--max-time", o.max_time, "stop after this much sensor time [s] (0: until stopped)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (*seed_option) o.seed = seed;
+  o.failsafe.action = on_loss == "hold" ? ServiceLossAction::kHold : ServiceLossAction::kLand;
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const MockRobotProcessStats s = run_mock_robot_process(o, g_stop);
+    spdlog::info("stopped at t = {:.3f} s: {} commands received, {} marks, failsafe engaged {} times, {} lag events",
+                 plumbline::to_seconds(s.sim_time_ns), s.commands_received, s.marks, s.failsafe_engagements,
+                 s.lag_events);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,87 @@
+#include "drivers/sim_host/mock_robot_process.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "config/scenario_config.hpp"
+#include "drivers/dds/dds_robot_host.hpp"
+#include "drivers/sim/mock_robot.hpp"
+#include "drivers/sim_host/wall_clock_pacer.hpp"
+
+namespace plumbline::drivers::sim_host {
+namespace {
+
+class MarksLog {
+ public:
+  explicit MarksLog(const std::string& file) {
+    if (file.empty()) return;
+    out_.open(file, std::ios::app);
+    if (!out_) throw std::runtime_error("cannot write the marks file " + file);
+  }
+  void append(const sim::Mark& mark) {
+    if (!out_.is_open()) return;
+    const nlohmann::json line = {{"t_ns", mark.t_ns}, {"x", mark.p_B.x()}, {"y", mark.p_B.y()}, {"z", mark.p_B.z()}};
+    out_ << line.dump() << '\n';
+    out_.flush();
+  }
+
+ private:
+  std::ofstream out_;
+};
+
+}  // namespace
+
+MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& options, const std::atomic<bool>& stop) {
+  sim::Scenario scenario = config::load_scenario(options.scenario_file);
+  if (options.seed) scenario.seed = *options.seed;
+  sim::MockRobot robot(scenario);
+  ServiceLossFailsafe failsafe(options.failsafe, robot);
+
+  dds::DdsHostParams host_params;
+  host_params.domain_id = static_cast<dds_domainid_t>(options.domain_id);
+  host_params.config_file = options.dds_config;
+  dds::DdsRobotHost host(host_params, failsafe);
+  MarksLog marks_log(options.marks_file);
+
+  spdlog::info("mock robot '{}' (seed {}) on DDS domain {} at {}x real time; on service loss: {}", scenario.name,
+               scenario.seed, options.domain_id, options.speed, service_loss_action_name(options.failsafe.action));
+
+  WallClockPacer pacer(options.speed);
+  pacer.start(robot.now());
+  const TimeNs end = options.max_time > 0.0 ? robot.now() + from_seconds(options.max_time) : -1;
+  bool service_was_alive = false;
+  std::size_t marks_logged = 0;
+  ServiceLossFailsafe::State last_failsafe = failsafe.state();
+  while (!stop.load(std::memory_order_relaxed) && (end < 0 || robot.now() < end)) {
+    failsafe.step();
+    const bool service_alive = host.service_alive();
+    failsafe.update(service_alive);
+    host.pump();
+
+    if (service_alive != service_was_alive) {
+      spdlog::info("t = {:.3f} s: the service {}", to_seconds(robot.now()), service_alive ? "is connected" : "is gone");
+      service_was_alive = service_alive;
+    }
+    if (failsafe.state() != last_failsafe) {
+      static constexpr const char* kNames[] = {"off (service in control)", "holding", "landing", "landed, motors off"};
+      spdlog::warn("t = {:.3f} s: failsafe {}", to_seconds(robot.now()), kNames[static_cast<int>(failsafe.state())]);
+      last_failsafe = failsafe.state();
+    }
+    for (; marks_logged < robot.marks().size(); ++marks_logged) marks_log.append(robot.marks()[marks_logged]);
+    pacer.wait_until(robot.now());
+  }
+
+  MockRobotProcessStats stats;
+  stats.sim_time_ns = robot.now();
+  stats.commands_received = host.commands_received();
+  stats.lag_events = pacer.lag_events();
+  stats.failsafe_engagements = failsafe.engagements();
+  stats.marks = robot.marks().size();
+  return stats;
+}
+
+}  // namespace plumbline::drivers::sim_host
