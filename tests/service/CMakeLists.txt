@@ -14,3 +14,8 @@ plumbline_test(NAME service_http_tests LABEL integration
 plumbline_test(NAME service_ws_tests LABEL integration
   SOURCES ws_api_test.cpp
   DEPS plumbline::service_api service_test_client)
+
+# The onboard service's process parts (service/app).
+if(TARGET plumbline::service_app)
+  add_subdirectory(app)
+endif()

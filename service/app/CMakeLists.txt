@@ -1,0 +1,7 @@
+# service/app: the onboard service process (plumbline-service): the threaded scheduler of the mission
+# runtime behind the API's MissionControl, the robot-side configuration, and the wiring of store, stream
+# hub, robot link, state source and server.
+plumbline_module(NAME service_app
+  SOURCES runtime_config.cpp stream_messages.cpp control_loop.cpp
+  PUBLIC_DEPS plumbline::service_api plumbline::service_runtime plumbline::service_store
+  PRIVATE_DEPS plumbline::plumbline_config spdlog::spdlog Threads::Threads)

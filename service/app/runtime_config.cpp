@@ -1,0 +1,71 @@
+#include "service/app/runtime_config.hpp"
+
+#include <filesystem>
+
+#include "config/json_fields.hpp"
+
+namespace plumbline::service {
+
+using config::JsonFields;
+
+namespace {
+
+std::string relative_to(const std::string& file, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+}
+
+std::chrono::milliseconds positive_ms(const JsonFields& f, const std::string& key, std::chrono::milliseconds fallback) {
+  const double s = f.number(key, static_cast<double>(fallback.count()) * 1e-3);
+  if (!(s > 0.0)) f.fail(key, "must be positive");
+  return std::chrono::milliseconds(static_cast<long long>(s * 1e3 + 0.5));
+}
+
+}  // namespace
+
+RuntimeConfig runtime_config_from_json(const nlohmann::json& json, const std::string& file) {
+  RuntimeConfig c;
+  const JsonFields root(json, file);
+  if (root.has("robot_link")) {
+    const JsonFields f = root.object("robot_link");
+    const long long domain = f.integer("domain", c.robot_link.domain_id);
+    if (domain < 0 || domain > 230) f.fail("domain", "a DDS domain id is 0 to 230");
+    c.robot_link.domain_id = static_cast<int>(domain);
+    c.robot_link.dds_config = f.has("dds_config") ? relative_to(file, f.string("dds_config")) : c.robot_link.dds_config;
+    c.robot_link.link_timeout = positive_ms(f, "link_timeout_s", c.robot_link.link_timeout);
+    c.robot_link.step_timeout = positive_ms(f, "step_timeout_s", c.robot_link.step_timeout);
+  }
+  const std::string dir_default_robot = relative_to(file, c.robot_file);
+  c.robot_file = dir_default_robot;
+  c.policies_file = relative_to(file, c.policies_file);
+  c.estimator_file = relative_to(file, c.estimator_file);
+  if (root.has("runtime")) {
+    const JsonFields f = root.object("runtime");
+    if (f.has("robot_config")) c.robot_file = relative_to(file, f.string("robot_config"));
+    if (f.has("policies_config")) c.policies_file = relative_to(file, f.string("policies_config"));
+    if (f.has("estimator_config")) c.estimator_file = relative_to(file, f.string("estimator_config"));
+    c.p_B_station = f.vector3("station", c.p_B_station);
+    c.publish_rate_hz = f.number("publish_rate_hz", c.publish_rate_hz);
+    if (!(c.publish_rate_hz > 0.0) || c.publish_rate_hz > 200.0) f.fail("publish_rate_hz", "must be in (0, 200]");
+  }
+  if (root.has("shutdown")) {
+    const JsonFields f = root.object("shutdown");
+    const std::string action = f.string("on_stop", "hold");
+    if (action == "hold") {
+      c.on_stop = StopAction::kHold;
+    } else if (action == "land") {
+      c.on_stop = StopAction::kLand;
+    } else {
+      f.fail("on_stop", "'" + action + "' is not hold or land");
+    }
+    c.land_timeout = positive_ms(f, "land_timeout_s", c.land_timeout);
+  }
+  return c;
+}
+
+RuntimeConfig load_runtime_config(const std::string& file) {
+  return runtime_config_from_json(JsonFields::parse_file(file), file);
+}
+
+}  // namespace plumbline::service

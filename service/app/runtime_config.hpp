@@ -1,0 +1,45 @@
+#pragma once
+// The robot-side sections of the service's configuration file (deploy/config/demo.json; the network
+// side is service/api/service_config.hpp): how the service reaches the robot, which files hold the
+// robot's extrinsics, the navigation and estimator parameters, where the total station stands, how fast
+// status and telemetry are published, and what a graceful stop does to a flying mission. Relative file
+// names are relative to the configuration file's directory. Documented in docs/api.md.
+
+#include <chrono>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace plumbline::service {
+
+struct RobotLinkConfig {
+  int domain_id = 0;                                  ///< DDS domain (SPEC 9)
+  std::string dds_config = "deploy/cyclonedds.xml";   ///< Cyclone configuration (loopback in the demo)
+  std::chrono::milliseconds link_timeout{1000};       ///< robot silent this long: robot link lost
+  std::chrono::milliseconds step_timeout{100};        ///< longest wait for the next IMU sample
+};
+
+/// What a SIGTERM or SIGINT does to a mission in the air before the service exits.
+enum class StopAction { kHold, kLand };
+
+struct RuntimeConfig {
+  RobotLinkConfig robot_link;
+  std::string robot_file = "robot.json";          ///< extrinsics (config/robot_config.hpp)
+  std::string policies_file = "policies.json";    ///< navigation (config/policies_config.hpp)
+  std::string estimator_file = "estimator.json";  ///< estimator (config/estimator_config.hpp)
+  Eigen::Vector3d p_B_station{1.0, 1.0, 1.6};     ///< total station's optical center in B [m]
+  double publish_rate_hz = 50.0;                  ///< status and telemetry into the stream hub (SPEC 8's max)
+  /// kHold pauses the mission (it stays resumable; the robot's own failsafe lands it once the service
+  /// is gone); kLand lands it and waits up to land_timeout.
+  StopAction on_stop = StopAction::kHold;
+  std::chrono::milliseconds land_timeout{20000};
+};
+
+/// Reads the "robot_link", "runtime" and "shutdown" sections (all optional). `file` names the file in
+/// errors and anchors relative paths. Throws config::ConfigError naming the field.
+RuntimeConfig runtime_config_from_json(const nlohmann::json& json, const std::string& file);
+
+RuntimeConfig load_runtime_config(const std::string& file);
+
+}  // namespace plumbline::service

@@ -1,0 +1,3 @@
+plumbline_test(NAME service_control_loop_tests LABEL integration TIMEOUT 60
+  SOURCES control_loop_test.cpp
+  DEPS plumbline::service_app)

@@ -1,0 +1,279 @@
+// The threaded scheduler of the mission runtime, in-process against the mock robot stepped as fast as
+// the control thread goes (one control period per step, ground truth as the state, so this tests the
+// scheduling, persistence and streams, not the estimator or DDS): a mission's transitions, marks and
+// target statuses reach the store and the event stream in order; commands are answered from the control
+// thread; a mission stopped mid-way and resumed from a reopened store never visits a finished point.
+#include "service/app/control_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "missions/plan/plan_json.hpp"
+#include "service/runtime/perfect_state_source.hpp"
+#include "tests/service/temp_dir.hpp"
+
+namespace plumbline::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using missions::OperatorCommand;
+using missions::Phase;
+
+/// The mock robot advanced one control period per step() (the DDS link advances one IMU period), at
+/// `speed` times the wall clock (0: as fast as the control thread goes).
+class SteppedMockRobot final : public drivers::RobotInterface {
+ public:
+  explicit SteppedMockRobot(const drivers::sim::Scenario& s) : robot(s) {}
+  void pace(double speed) {
+    speed_ = speed;
+    wall0_ = Clock::now();
+    t0_ = robot.now();
+  }
+  void apply(const BaseReference& r) override { robot.apply(r); }
+  void apply(const WheelSpeedCommand& c) override { robot.apply(c); }
+  void apply(const PenCommand& c) override { robot.apply(c); }
+  void step() override {
+    for (int i = 0; i < 5; ++i) robot.step();
+    if (speed_ > 0.0) {
+      std::this_thread::sleep_until(wall0_ + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                                 static_cast<double>(robot.now() - t0_) / speed_)));
+    }
+  }
+  TimeNs now() const override { return robot.now(); }
+  TimeNs period() const override { return 5 * robot.period(); }
+  void take_samples(drivers::SensorBatch& batch) override { robot.take_samples(batch); }
+  drivers::sim::MockRobot robot;
+
+ private:
+  double speed_ = 0.0;
+  Clock::time_point wall0_;
+  TimeNs t0_ = 0;
+};
+
+/// Records every event the hub publishes.
+class EventLog final : public StreamSubscriber {
+ public:
+  void deliver(StreamKind kind, const SharedText& text) override {
+    std::lock_guard lock(mutex_);
+    if (kind == StreamKind::kEvents) events_.push_back(nlohmann::json::parse(*text));
+    if (kind == StreamKind::kStatus) last_status_ = nlohmann::json::parse(*text);
+  }
+  std::vector<nlohmann::json> events() {
+    std::lock_guard lock(mutex_);
+    return events_;
+  }
+  nlohmann::json last_status() {
+    std::lock_guard lock(mutex_);
+    return last_status_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<nlohmann::json> events_;
+  nlohmann::json last_status_;
+};
+
+missions::Plan plan_of(const std::string& json) {
+  const auto parsed = missions::parse_plan_json(json, {});
+  EXPECT_TRUE(parsed.ok());
+  return *parsed.plan;
+}
+
+const char* kTwoPoints = R"({"format": "plumbline.plan", "version": 1, "name": "two", "units": "m",
+  "points": [{"id": "P1", "x": 2.3, "y": 2.2, "z": 3.0, "tolerance_mm": 5.0, "description": "first"},
+             {"id": "P2", "x": 2.5, "y": 2.2, "z": 3.0, "tolerance_mm": 5.0, "description": "second"}]})";
+
+class ControlLoopTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    store_ = Store::open(dir_.str());
+    hub_.add(log_);
+    robot_ = std::make_unique<SteppedMockRobot>(drivers::sim::Scenario{});
+    state_ = std::make_unique<runtime::PerfectStateSource>(robot_->robot);
+    make_loop();
+  }
+  void TearDown() override {
+    if (loop_) loop_->stop();
+    loop_.reset();
+  }
+  void make_loop() {
+    ControlLoopParams params;
+    params.runtime.extrinsics = robot_->robot.cad_extrinsics();
+    params.runtime.p_B_station = robot_->robot.scenario().station;
+    loop_ = std::make_unique<ControlLoop>(params, *robot_, [] { return true; }, *state_, *store_, hub_);
+    loop_->operator_link_changed(true);
+    loop_->start();
+  }
+  std::int64_t add_plan(const std::string& json) {
+    NewPlan p;
+    p.name = "plan";
+    p.content = json;
+    p.plan_json = json;
+    p.points = plan_of(json).points.size();
+    return store_->add_plan(p).get();
+  }
+  template <typename Pred>
+  bool wait_for(Pred pred, std::chrono::seconds timeout) {
+    const auto end = Clock::now() + timeout;
+    while (Clock::now() < end) {
+      if (pred()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return pred();
+  }
+  bool wait_for_phase(Phase phase, std::chrono::seconds timeout = std::chrono::seconds(60)) {
+    return wait_for([&] { return loop_->snapshot().phase == phase; }, timeout);
+  }
+
+  testing::TempDir dir_;
+  std::unique_ptr<Store> store_;
+  StreamHub hub_;
+  std::shared_ptr<EventLog> log_ = std::make_shared<EventLog>();
+  std::unique_ptr<SteppedMockRobot> robot_;
+  std::unique_ptr<runtime::PerfectStateSource> state_;
+  std::unique_ptr<ControlLoop> loop_;
+};
+
+TEST_F(ControlLoopTest, AMissionIsPersistedAndStreamedAsItFlies) {
+  const std::int64_t plan_id = add_plan(kTwoPoints);
+  const MissionStartResult started = loop_->start(plan_id, plan_of(kTwoPoints));
+  ASSERT_TRUE(started.result.ok) << started.result.message;
+  EXPECT_EQ(loop_->start(plan_id, plan_of(kTwoPoints)).result.code, "invalid_state") << "one mission at a time";
+
+  ASSERT_TRUE(wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(40)))
+      << "phase " << missions::phase_name(loop_->snapshot().phase);
+  loop_->stop();
+
+  const auto mission = store_->mission(started.mission_id);
+  ASSERT_TRUE(mission);
+  const auto transitions = store_->transitions(started.mission_id);
+  for (const auto& t : transitions) {
+    std::printf("%9.3f %s -> %s: %s\n", to_seconds(t.t_ns), std::string(missions::phase_name(t.from)).c_str(),
+                std::string(missions::phase_name(t.to)).c_str(), t.reason.c_str());
+  }
+  ASSERT_GE(transitions.size(), 4u);
+  EXPECT_EQ(transitions.front().from, Phase::kIdle);
+  EXPECT_EQ(transitions.front().to, Phase::kPreflight);
+  EXPECT_EQ(transitions.back().to, Phase::kDone);
+  for (std::size_t i = 1; i < transitions.size(); ++i) EXPECT_EQ(transitions[i].from, transitions[i - 1].to);
+  EXPECT_EQ(mission->state, MissionState::kDone) << "every point is resolved";
+  for (const TargetStatusRecord& s : store_->target_statuses(started.mission_id)) {
+    EXPECT_NE(s.status, missions::TargetStatus::kPending) << s.target_id;
+    EXPECT_NE(s.status, missions::TargetStatus::kActive) << s.target_id;
+  }
+
+  // The event stream says the same, in order.
+  std::size_t phases = 0, marks = 0;
+  std::int64_t seq = 0;
+  for (const nlohmann::json& e : log_->events()) {
+    EXPECT_GT(e["seq"].get<std::int64_t>(), seq);
+    seq = e["seq"];
+    if (e["kind"] == "phase") ++phases;
+    if (e["kind"] == "mark") ++marks;
+  }
+  EXPECT_EQ(phases, transitions.size());
+  EXPECT_EQ(marks, store_->marks(started.mission_id).size());
+  const nlohmann::json status = log_->last_status();
+  EXPECT_EQ(status["phase"], "DONE");
+  EXPECT_EQ(status["mission_id"], started.mission_id);
+  EXPECT_EQ(status["progress"]["total"], 2);
+  EXPECT_GT(status["loop"]["cycles"].get<std::uint64_t>(), 100u);
+  EXPECT_GT(loop_->loop_summary().cycles, 100u);
+}
+
+TEST_F(ControlLoopTest, PauseAndResumeAreAnsweredByTheSequencerAndPersisted) {
+  robot_->pace(40.0);
+  const std::int64_t plan_id = add_plan(kTwoPoints);
+  EXPECT_EQ(loop_->command(OperatorCommand::kPause, {}).code, "invalid_state") << "no mission yet";
+  const MissionStartResult started = loop_->start(plan_id, plan_of(kTwoPoints));
+  ASSERT_TRUE(started.result.ok);
+  ASSERT_TRUE(wait_for_phase(Phase::kTakeoff));
+
+  const auto r = loop_->command(OperatorCommand::kPause, {});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(loop_->snapshot().phase, Phase::kPaused) << "the answer comes after the control thread applied it";
+  ASSERT_TRUE(wait_for([&] { return store_->mission(started.mission_id)->state == MissionState::kPaused; },
+                       std::chrono::seconds(5)));
+
+  CommandOptions other;
+  other.mission_id = started.mission_id + 100;
+  EXPECT_EQ(loop_->command(OperatorCommand::kSkip, other).code, "invalid_state");
+
+  ASSERT_TRUE(loop_->command(OperatorCommand::kResume, {}).ok);
+  ASSERT_TRUE(wait_for([&] { return store_->mission(started.mission_id)->state == MissionState::kRunning; },
+                       std::chrono::seconds(5)));
+  EXPECT_TRUE(loop_->set_policy(missions::PolicyId::kPrismTracking, false).ok);
+  ASSERT_TRUE(loop_->command(OperatorCommand::kAbort, {}).ok);
+  ASSERT_TRUE(wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(40)));
+  loop_->stop();
+  EXPECT_EQ(store_->mission(started.mission_id)->state, MissionState::kAborted);
+  EXPECT_FALSE(store_->mission(started.mission_id)->resumable());
+}
+
+TEST_F(ControlLoopTest, AnInterruptedMissionResumesWithoutVisitingAFinishedPoint) {
+  robot_->pace(40.0);
+  const std::int64_t plan_id = add_plan(kTwoPoints);
+  const MissionStartResult started = loop_->start(plan_id, plan_of(kTwoPoints));
+  ASSERT_TRUE(started.result.ok);
+  // Fly until the first point is resolved (marked, or failed while the runtime's contact detection is
+  // tuned), then stop the service mid-mission.
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto s = store_->target_statuses(started.mission_id);
+        return !s.empty() && s[0].status != missions::TargetStatus::kPending &&
+               s[0].status != missions::TargetStatus::kActive;
+      },
+      std::chrono::seconds(40)));
+  loop_->stop();
+  loop_.reset();
+  const auto first = store_->target_statuses(started.mission_id)[0];
+  const std::size_t marks_before = store_->marks(started.mission_id).size();
+
+  // A restart: the store reopens with the mission interrupted; the robot lands meanwhile (its own
+  // failsafe), and a new service resumes the mission.
+  store_.reset();
+  store_ = Store::open(dir_.str());
+  ASSERT_EQ(store_->mission(started.mission_id)->state, MissionState::kInterrupted);
+  robot_->robot.disarm();
+  for (int i = 0; i < 4000; ++i) robot_->step();  // 20 s: down and at rest
+  robot_->pace(40.0);
+  make_loop();
+  CommandOptions which;
+  which.mission_id = started.mission_id;
+  const auto r = loop_->command(OperatorCommand::kResume, which);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(loop_->current_mission(), started.mission_id);
+  // Fly until the second point is taken up (the first is never visited again), then end the flight.
+  const bool second_taken = wait_for(
+      [&] {
+        const ControlSnapshot s = loop_->snapshot();
+        return s.target_index == std::optional<std::size_t>(1) && s.phase == Phase::kTransit;
+      },
+      std::chrono::seconds(30));
+  ASSERT_TRUE(loop_->command(OperatorCommand::kAbort, {}).ok || !loop_->mission_active());
+  const bool ended = wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(30));
+  loop_->stop();
+  for (const auto& t : store_->transitions(started.mission_id)) {
+    std::printf("%9.3f %s -> %s: %s\n", to_seconds(t.t_ns), std::string(missions::phase_name(t.from)).c_str(),
+                std::string(missions::phase_name(t.to)).c_str(), t.reason.c_str());
+  }
+  ASSERT_TRUE(second_taken);
+  ASSERT_TRUE(ended) << missions::phase_name(loop_->snapshot().phase);
+
+  const auto after = store_->target_statuses(started.mission_id);
+  EXPECT_EQ(after[0].status, first.status) << "the finished point was left alone";
+  std::size_t first_marks = 0;
+  for (const auto& m : store_->marks(started.mission_id)) first_marks += m.target_id == "P1";
+  EXPECT_EQ(first_marks, marks_before) << "P1 was not marked again";
+  // The resumed flight's transitions follow the first flight's in the same mission.
+  std::size_t starts = 0;
+  for (const auto& t : store_->transitions(started.mission_id)) starts += t.to == Phase::kPreflight;
+  EXPECT_EQ(starts, 2u);
+  // Aborted: nothing to resume.
+  EXPECT_FALSE(store_->mission(started.mission_id)->resumable());
+}
+
+}  // namespace
+}  // namespace plumbline::service
