@@ -44,8 +44,12 @@ else
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# Front-end test dependencies from npm (no browser download: Debian's chromium is used).
+# Front-end test dependencies from npm (playwright-core only: no browser download, Debian's chromium is
+# used), exactly as locked; again whenever the lock file changed since the last install.
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [ -f "$here/tests/e2e/package.json" ] && [ ! -d "$here/tests/e2e/node_modules/playwright-core" ]; then
-  (cd "$here/tests/e2e" && npm install --no-audit --no-fund --loglevel=error)
+e2e="$here/tests/e2e"
+if [ -f "$e2e/package-lock.json" ] && { [ ! -d "$e2e/node_modules/playwright-core" ] ||
+                                        [ "$e2e/package-lock.json" -nt "$e2e/node_modules/.package-lock.json" ]; }; then
+  echo "install-deps: npm ci in tests/e2e"
+  (cd "$e2e" && npm ci --no-audit --no-fund --loglevel=error)
 fi

@@ -1,0 +1,144 @@
+// The dashboard in a real headless chromium against plumbline-service with plumbline-mock-robot (issue 8):
+// the page loads with no console error; the phase and the charts update live; a viewer sees no operator
+// control; an operator uploads a bad CSV and sees the line-numbered error, uploads a good plan, starts,
+// pauses (PAUSED within 1 s) and resumes. Screenshots go to $PLUMBLINE_E2E_OUT (the build folder).
+
+import assert from "node:assert/strict";
+import path from "node:path";
+import { after, before, describe, test } from "node:test";
+
+import { Browser } from "./lib/browser.mjs";
+import { Stack } from "./lib/stack.mjs";
+
+const out = process.env.PLUMBLINE_E2E_OUT ?? path.resolve("e2e-artifacts");
+const source = process.env.PLUMBLINE_SOURCE_DIR ?? path.resolve("../..");
+const kViewer = "demo-viewer-token-0001";
+const kOperator = "demo-operator-token-0001";
+const kOperatorControls = ["btn-start", "btn-pause", "btn-resume", "btn-skip", "btn-retry", "btn-abort", "btn-land",
+                           "btn-kill", "btn-pen"];
+const kPolicies = ["ee_navigation", "spring_loading", "depth_servoing", "ee_following", "prism_tracking"];
+
+const stack = new Stack({ out, speed: Number(process.env.PLUMBLINE_E2E_SPEED ?? 5) });
+const browser = new Browser({ out });
+let viewer, operator;
+
+const byId = (page, id) => page.locator(`[data-testid="${id}"]`);
+
+async function phaseOf(page) {
+  return (await byId(page, "phase").textContent()).trim();
+}
+
+/// Records every phase the page shows (the DOM's own changes, not our polling).
+async function recordPhases(page) {
+  await page.evaluate(() => {
+    const el = document.querySelector('[data-testid="phase"]');
+    window.__phases = [el.textContent.trim()];
+    new MutationObserver(() => {
+      const p = el.textContent.trim();
+      if (window.__phases.at(-1) !== p) window.__phases.push(p);
+    }).observe(el, { childList: true, characterData: true, subtree: true });
+  });
+}
+
+async function samples(page, policy) {
+  return Number(await byId(page, `policy-${policy}`).getAttribute("data-samples") ?? 0);
+}
+
+function assertNoConsoleErrors() {
+  assert.deepEqual(browser.errors, [], `console errors:\n${browser.errors.map((e) => `${e.page}: ${e.text}`).join("\n")}`);
+}
+
+describe("dashboard against the service and the mock robot", () => {
+  before(async () => {
+    await stack.start();
+    await browser.start();
+    console.log(`# service on ${stack.url}, DDS domain ${stack.domain}, artifacts in ${out}`);
+  });
+
+  after(async () => {
+    await browser.stop();
+    await stack.stop();
+  });
+
+  test("a viewer's page loads with no console error, live, and without any operator control", async () => {
+    viewer = await browser.open("viewer", `${stack.url}/#token=${kViewer}`);
+    await viewer.waitForSelector('[data-testid="connection"][data-state="online"]');
+    assert.match(await byId(viewer, "connection").textContent(), /viewer/);
+    await viewer.waitForFunction(() => document.querySelector('[data-testid="phase"]').dataset.phase !== "");
+    for (const id of [...kOperatorControls, "plan-upload"]) {
+      assert.equal(await byId(viewer, id).isVisible(), false, `${id} is visible to a viewer`);
+    }
+    for (const p of kPolicies) {
+      assert.equal(await byId(viewer, `policy-${p}`).isVisible(), true, `policy-${p} not shown`);
+      assert.equal(await byId(viewer, `policy-${p}`).locator("input[type=checkbox]").isVisible(), false,
+                   `policy-${p}'s toggle is visible to a viewer`);
+    }
+    for (const id of ["phase", "progress", "map", "report-table"]) await byId(viewer, id).waitFor({ state: "attached" });
+    // Telemetry flows into the charts.
+    const s0 = await samples(viewer, "prism_tracking");
+    await viewer.waitForFunction((n) => Number(document.querySelector('[data-testid="policy-prism_tracking"]').dataset.samples) > n + 3, s0);
+    await browser.screenshot(viewer, "01-viewer.png");
+    assertNoConsoleErrors();
+  });
+
+  test("an operator's bad CSV shows its line-numbered error and stores nothing", async () => {
+    operator = await browser.open("operator", `${stack.url}/#token=${kOperator}`);
+    await operator.waitForSelector('[data-testid="connection"][data-state="online"]');
+    assert.match(await byId(operator, "connection").textContent(), /operator/);
+    for (const id of kOperatorControls) assert.equal(await byId(operator, id).isVisible(), true, `${id} hidden from the operator`);
+    await recordPhases(operator);
+    await byId(operator, "plan-upload").setInputFiles({
+      name: "bad.csv", mimeType: "text/csv",
+      buffer: Buffer.from("A1,2.0000,1.0000,3.000,first\nA2,north,1.0000,3.000,second\n"),
+    });
+    const error = byId(operator, "upload-error");
+    await error.waitFor({ state: "visible" });
+    const text = await error.textContent();
+    assert.match(text, /line 2/, `the error names no line: ${text}`);
+    const plans = await operator.locator("#plan-select option[value]:not([value=''])").count();
+    assert.equal(plans, 0, "a bad plan was stored");
+    await browser.screenshot(operator, "02-upload-error.png");
+    assertNoConsoleErrors();
+  });
+
+  test("an operator uploads a good plan, sees its preview, starts, pauses within 1 s and resumes", async () => {
+    await byId(operator, "plan-upload").setInputFiles(path.join(source, "missions/examples/bracket-20.csv"));
+    await byId(operator, "upload-error").waitFor({ state: "hidden" });
+    await operator.waitForFunction(() => document.querySelector('[data-testid="map"]').dataset.targets === "20");
+    assert.match(await operator.locator("#map-mode").textContent(), /preview/);
+    await browser.screenshot(operator, "03-plan-preview.png");
+
+    const startPhase = await phaseOf(operator);
+    await byId(operator, "btn-start").click();
+    await operator.waitForFunction((p) => document.querySelector('[data-testid="phase"]').textContent.trim() !== p,
+                                   startPhase, { timeout: 10000 });
+    // Wait for a phase that takes a pause (in flight), then pause and time it.
+    await operator.waitForSelector('[data-testid="btn-pause"]:not([disabled])', { timeout: 60000 });
+    const flying = await phaseOf(operator);
+    const c0 = await samples(operator, "prism_tracking");
+    const t0 = Date.now();
+    await byId(operator, "btn-pause").click();
+    await operator.waitForFunction(() => document.querySelector('[data-testid="phase"]').textContent.trim() === "PAUSED",
+                                   null, { timeout: 1000, polling: "raf" });
+    const pausedMs = Date.now() - t0;
+    console.log(`# paused from ${flying}: PAUSED shown after ${pausedMs} ms`);
+    assert.ok(pausedMs <= 1000);
+    await byId(viewer, "phase").filter({ hasText: "PAUSED" }).waitFor({ timeout: 2000 });  // the viewer sees it too
+    await browser.screenshot(operator, "04-paused.png");
+
+    await byId(operator, "btn-resume").click();
+    await operator.waitForFunction(() => document.querySelector('[data-testid="phase"]').textContent.trim() !== "PAUSED",
+                                   null, { timeout: 3000 });
+    const phases = await operator.evaluate(() => window.__phases);
+    console.log(`# phases shown: ${phases.join(" -> ")}`);
+    assert.ok(phases.length >= 4, `the phase did not change live: ${phases.join(", ")}`);
+    assert.ok(phases.includes("PAUSED"));
+    // The charts went on updating through it all.
+    assert.ok(await samples(operator, "prism_tracking") > c0, "the charts stopped");
+    await operator.waitForTimeout(1500);
+    await browser.screenshot(operator, "05-resumed.png");
+    await browser.screenshot(viewer, "06-viewer-live.png");
+    stack.checkAlive();
+    assertNoConsoleErrors();
+  });
+});
