@@ -259,8 +259,24 @@ class Dashboard {
       if (ev.to) this.setPhase_(ev.to);
       this.scheduleReport_();
     } else if (ev.kind === "mark" || ev.kind === "target" || ev.kind === "mission") {
+      this.applyToMap_(ev);
       this.scheduleReport_();
     }
+  }
+
+  /// Shows a mark or a target's new status on the map at once; the report that follows confirms it.
+  applyToMap_(ev) {
+    const points = this.missionReport_?.mission_id === ev.mission_id ? this.missionReport_.report.points ?? [] : [];
+    const p = points.find((q) => q.id === ev.target_id);
+    if (!p) return;
+    if (ev.kind === "mark" && typeof ev.e === "number" && typeof ev.n === "number") {
+      p.marked = { E: ev.e, N: ev.n };
+      const offsetMm = Math.hypot(ev.e - p.design.E, ev.n - p.design.N) * 1000;
+      p.verdict = offsetMm <= (p.tolerance_mm ?? Infinity) ? "IN" : "OUT";
+    } else if (ev.kind === "target" && (ev.status === "SKIPPED" || ev.status === "FAILED")) {
+      p.verdict = ev.status;
+    }
+    this.updateMap_();
   }
 
   markData_() {

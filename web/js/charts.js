@@ -30,6 +30,11 @@ class Rolling {
   get last() { return this.cols[0][this.cols[0].length - 1]; }
 }
 
+/// A y range from 0 to a little above the largest value; [0, 1] while there is nothing to show.
+function zeroTo(u, lo, hi) {
+  return [0, hi === null || !(hi > 0) ? 1 : hi * 1.12];
+}
+
 function sizeOf(container, height) {
   return { width: Math.max(120, container.clientWidth), height };
 }
@@ -86,8 +91,7 @@ export class PolicyChart {
           { ...kAxisStyle, scale: "a", side: 1, size: 34, grid: { show: false }, stroke: "#b25f00",
             values: (u, vals) => vals.map(shortNumber) },
         ],
-        scales: { x: { time: false }, w: { range: (u, lo, hi) => [0, Math.max(hi, 1e-6) * 1.1] },
-                  a: { range: (u, lo, hi) => [0, Math.max(hi, 1e-6) * 1.1] } },
+        scales: { x: { time: false }, w: { range: zeroTo }, a: { range: zeroTo } },
       },
       this.data_.cols,
       container,
@@ -148,8 +152,7 @@ export class EstimatorChart {
           { ...kAxisStyle, scale: "pos", side: 1, size: 34, grid: { show: false }, stroke: "#0e7090",
             values: (u, vals) => vals.map(shortNumber) },
         ],
-        scales: { x: { time: false }, yaw: { range: (u, lo, hi) => [0, Math.max(hi ?? 0, 1e-3) * 1.15] },
-                  pos: { range: (u, lo, hi) => [0, Math.max(hi ?? 0, 1e-3) * 1.15] } },
+        scales: { x: { time: false }, yaw: { range: zeroTo }, pos: { range: zeroTo } },
         hooks: { drawClear: [(u) => this.shade_(u)] },
       },
       this.data_.cols,
