@@ -237,9 +237,9 @@ class Dashboard {
       if (!chart) continue;
       const w = metricWeight(p.metric), a = accelNorm(p.accel);
       chart.push(tS, w, a);
-      this.setPolicyEnabled_(p.name, p.enabled);
+      this.setPolicyEnabled_(p.name, p.enabled, typeof p.forced_off === "boolean" ? !p.forced_off : p.allowed);
       const values = document.querySelector(`[data-testid="policy-${p.name}"] [data-role=values]`);
-      values.textContent = `${fixed(w, 1)} · ${fixed(a, 2)} m/s²`;
+      values.textContent = `w ${fixed(w, 1)} · a ${fixed(a, 2)} m/s²`;
     }
     if (typeof t.tool_error_mm === "number") $("tool-error").textContent = `${t.tool_error_mm.toFixed(2)} mm`;
     if (t.estimator || t.sensors) this.showEstimator_(t.estimator ?? {}, t.sensors ?? {});
@@ -359,9 +359,9 @@ class Dashboard {
         <div class="policy-h">
           <span class="policy-name">${kPolicyLabels[name]}</span>
           <span class="badge" data-role="state">—</span>
-          <span class="policy-values muted" data-role="values"></span>
-          <label class="switch op-only" hidden title="Operator: force this policy off or let the sequencer use it">
-            <input type="checkbox" data-role="toggle" aria-label="${name} enabled"><i></i></label>
+          <span class="policy-values muted" data-role="values" title="metric weight (trace of diag(A)) and acceleration (norm of f, linear part)"></span>
+          <label class="switch op-only" hidden title="Operator: allow the sequencer to use this policy, or force it off">
+            <input type="checkbox" data-role="toggle" checked aria-label="${name} allowed"><i></i></label>
         </div>
         <div class="chart" data-role="chart"></div>`;
       host.append(card);
@@ -375,16 +375,19 @@ class Dashboard {
     }
   }
 
-  setPolicyEnabled_(name, enabled) {
+  /// `enabled`: the policy acts now (the phase wants it and the operator allows it). `allowed`: the
+  /// operator's switch (not forced off); when the service does not say, the switch keeps what this page
+  /// last set (allowed at first).
+  setPolicyEnabled_(name, enabled, allowed) {
+    const card = document.querySelector(`[data-testid="policy-${name}"]`);
+    const toggle = card.querySelector("[data-role=toggle]");
+    if (typeof allowed === "boolean" && document.activeElement !== toggle) toggle.checked = allowed;
     if (this.policyState_.get(name) === enabled) return;
     this.policyState_.set(name, enabled);
-    const card = document.querySelector(`[data-testid="policy-${name}"]`);
     card.dataset.enabled = String(enabled);
     const badge = card.querySelector("[data-role=state]");
     badge.textContent = enabled ? "on" : "off";
     badge.className = `badge ${enabled ? "on" : "off"}`;
-    const toggle = card.querySelector("[data-role=toggle]");
-    if (document.activeElement !== toggle) toggle.checked = !!enabled;
   }
 
   // --- estimator -----------------------------------------------------------------------------------------
@@ -466,6 +469,7 @@ class Dashboard {
     try {
       const reply = await this.request_("report.get", { mission_id: id });
       this.missionReport_ = { mission_id: id, report: reply.report };
+      if (reply.report?.plan_name) $("mission-title").textContent = `Mission ${id} · plan ${reply.report.plan_name}`;
       this.report_.show(id, reply.report);
       this.updateMap_();
     } catch {
@@ -545,6 +549,10 @@ class Dashboard {
       if (!this.roleAtLeast_("operator") || dialog.open) return;
       e.preventDefault();
       this.command_("mission.pause", {}, "pause (space bar)").catch(() => {});
+    }, true);
+    // A focused button would take the space bar's keyup as a click: it only pauses.
+    document.addEventListener("keyup", (e) => {
+      if (e.code === "Space" && e.target instanceof HTMLButtonElement && this.roleAtLeast_("operator")) e.preventDefault();
     }, true);
   }
 
