@@ -141,4 +141,48 @@ describe("dashboard against the service and the mock robot", () => {
     stack.checkAlive();
     assertNoConsoleErrors();
   });
+
+  test("land now ends the mission and its stake-out table and CSV download follow", async () => {
+    await operator.waitForSelector('[data-testid="btn-land"]:not([disabled])', { timeout: 10000 });
+    await byId(operator, "btn-land").click();
+    await byId(operator, "phase").filter({ hasText: /^(LAND|DONE)$/ }).waitFor({ timeout: 3000 });
+    await byId(operator, "phase").filter({ hasText: /^DONE$/ }).waitFor({ timeout: 90000 });
+    await operator.click('.tab[data-tab="report"]');
+    await operator.waitForFunction(() => document.querySelector('[data-testid="report-table"]').dataset.rows === "20");
+    const verdicts = await byId(operator, "report-table").locator("tbody .verdict").allTextContents();
+    assert.equal(verdicts.length, 20);
+    for (const v of verdicts) assert.match(v, /^(IN|OUT|SKIPPED|FAILED|PENDING)$/);
+    console.log(`# verdicts after land now: ${JSON.stringify(Object.fromEntries(
+      [...new Set(verdicts)].map((v) => [v, verdicts.filter((x) => x === v).length])))}`);
+    const download = operator.waitForEvent("download");
+    await operator.click("#btn-report-csv");
+    const file = await download;
+    const csv = await (await file.createReadStream()).toArray();
+    const text = Buffer.concat(csv).toString("utf8");
+    assert.match(text.split("\n")[0], /^id,description/);
+    assert.equal(text.trim().split("\n").length, 21, "the CSV has a header and 20 points");
+    await browser.screenshot(operator, "07-report.png");
+    assertNoConsoleErrors();
+  });
+
+  test("the page shows the link lost as stale and reconnects by itself when the service is back", async () => {
+    await stack.stopService();
+    await viewer.waitForSelector('[data-testid="connection"][data-state="offline"]', { timeout: 5000 });
+    await viewer.waitForSelector("#stale:not([hidden])");
+    assert.match(await viewer.locator("#stale").textContent(), /stale|no data/);
+    await browser.screenshot(viewer, "08-link-lost.png");
+    await stack.startServiceAgain();
+    await viewer.waitForSelector('[data-testid="connection"][data-state="online"]', { timeout: 15000 });
+    await viewer.waitForSelector("#stale[hidden]", { state: "attached", timeout: 5000 });
+    // Chromium itself logs each refused reconnection attempt; anything else is the page's fault.
+    const refused = /WebSocket connection to .* failed/;
+    browser.errors.splice(0, browser.errors.length, ...browser.errors.filter((e) => !refused.test(e.text)));
+    assertNoConsoleErrors();
+    // Tablet in portrait: everything stacks, nothing overflows sideways.
+    await viewer.setViewportSize({ width: 800, height: 1280 });
+    await viewer.waitForTimeout(500);
+    const overflow = await viewer.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(overflow <= 0, `the page is ${overflow} px wider than a tablet in portrait`);
+    await browser.screenshot(viewer, "09-tablet-portrait.png");
+  });
 });

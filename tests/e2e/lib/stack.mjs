@@ -92,8 +92,32 @@ export class Stack {
     this.robot_ = this.spawn_("mock-robot", this.robotBin_,
       ["--scenario", this.scenario_, "--domain", String(this.domain), "--seed", String(this.seed_),
        "--speed", String(this.speed_)]);
-    this.service_ = this.spawn_("service", this.serviceBin_,
-      ["--config", config, "--port", String(this.port), "--data-dir", this.dataDir_, "--domain", String(this.domain)]);
+    this.config_ = config;
+    this.startService_();
+    await this.waitHealthy_(30000);
+  }
+
+  startService_() {
+    this.service_ = this.spawn_(`service${this.serviceStarts_ ? `-${this.serviceStarts_ + 1}` : ""}`, this.serviceBin_,
+      ["--config", this.config_, "--port", String(this.port), "--data-dir", this.dataDir_, "--domain", String(this.domain)]);
+    this.serviceStarts_ = (this.serviceStarts_ ?? 0) + 1;
+  }
+
+  /// Stops the service (SIGTERM, as systemd would) and leaves it stopped.
+  async stopService() {
+    const c = this.service_;
+    await new Promise((resolve) => {
+      if (c.exitedWith !== null) return resolve();
+      const force = setTimeout(() => c.kill("SIGKILL"), 5000);
+      c.once("exit", () => { clearTimeout(force); resolve(); });
+      c.kill("SIGTERM");
+    });
+    this.children_ = this.children_.filter((x) => x !== c);
+  }
+
+  /// Starts the service again on the same port and data directory.
+  async startServiceAgain() {
+    this.startService_();
     await this.waitHealthy_(30000);
   }
 
