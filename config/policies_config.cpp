@@ -119,7 +119,7 @@ control::NavigationParams navigation_params_from_json(const json& j, const std::
   with_section(top, "base_reference", [&](const Section& s) {
     control::BaseReferenceLimits& b = p.base;
     reject_unknown(s, {"max_linear_accel", "max_angular_accel", "max_linear_velocity", "max_angular_velocity",
-                       "max_horizontal_lead", "max_vertical_lead", "max_angle_lead"});
+                       "max_horizontal_lead", "max_vertical_lead", "max_angle_lead", "level_attitude"});
     b.max_linear_accel = positive(s, "max_linear_accel", b.max_linear_accel);
     b.max_angular_accel = positive(s, "max_angular_accel", b.max_angular_accel);
     b.max_linear_velocity = positive(s, "max_linear_velocity", b.max_linear_velocity);
@@ -128,6 +128,7 @@ control::NavigationParams navigation_params_from_json(const json& j, const std::
     b.max_vertical_lead = positive(s, "max_vertical_lead", b.max_vertical_lead);
     b.max_angle_lead = positive(s, "max_angle_lead", b.max_angle_lead);
     if (b.max_angle_lead >= M_PI) s.fields.fail("max_angle_lead", "must be below pi rad");
+    b.level_attitude = s.fields.boolean("level_attitude", b.level_attitude);
   });
   with_section(top, "end_effector", [&](const Section& s) {
     reject_unknown(s, {"max_accel", "max_speed", "max_yaw_rate"});

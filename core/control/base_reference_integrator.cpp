@@ -13,6 +13,12 @@ Eigen::Vector3d clip_norm(const Eigen::Vector3d& v, double limit) {
   return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
 }
 
+// The rotation about O's z with the heading of R (x axis projected on O's horizontal plane).
+Eigen::Matrix3d heading_only(const Eigen::Matrix3d& R) {
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 // The acceleration that brings velocity v to rest in one step, within the limit.
 Eigen::Vector3d braking(const Eigen::Vector3d& v, double dt, double limit) { return clip_norm(-v / dt, limit); }
 
@@ -23,6 +29,10 @@ void BaseReferenceIntegrator::reset(const geometry::RigidTransform& X_OI, const 
   reference_.X_OI = X_OI;
   reference_.v_OI_O = clip_norm(v_OI_O, limits_.max_linear_velocity);
   w_O_ = clip_norm(X_OI.rotation() * w_OI_I, limits_.max_angular_velocity);
+  if (limits_.level_attitude) {
+    reference_.X_OI.set_rotation(heading_only(X_OI.rotation()));
+    w_O_.head<2>().setZero();
+  }
   reference_.w_OI_I = X_OI.rotation().transpose() * w_O_;
   reference_.a_OI_O.setZero();
   reference_.alpha_OI_I.setZero();
@@ -46,8 +56,10 @@ const BaseReference& BaseReferenceIntegrator::step(TimeNs t_ns, const Eigen::Mat
                                                    : clip_norm(accel_O.tail<3>(), limits_.max_angular_accel);
   reference_.v_OI_O = clip_norm(reference_.v_OI_O + a * dt, limits_.max_linear_velocity);
   w_O_ = clip_norm(w_O_ + alpha * dt, limits_.max_angular_velocity);
+  if (limits_.level_attitude) w_O_.head<2>().setZero();
   reference_.X_OI.set_translation(reference_.X_OI.translation() + reference_.v_OI_O * dt);
   reference_.X_OI.set_rotation(geometry::exp_so3(w_O_ * dt) * reference_.X_OI.rotation());
+  if (limits_.level_attitude) reference_.X_OI.set_rotation(heading_only(reference_.X_OI.rotation()));
   hold_within_lead(X_OI, v_OI_O, X_OI.rotation() * w_OI_I);
   const Eigen::Matrix3d R_IO = reference_.X_OI.rotation().transpose();
   reference_.w_OI_I = R_IO * w_O_;

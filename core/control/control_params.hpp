@@ -20,6 +20,11 @@ struct BaseReferenceLimits {
   double max_linear_velocity = 0.5;
   /// [rad/s]: five times prism tracking's saturated yaw rate.
   double max_angular_velocity = 0.5;
+  /// Keep the reference level (roll = pitch = 0 in the gravity-aligned O; only the heading integrates):
+  /// no policy asks for roll or pitch (paper Table 3), and prism tracking's yaw about the tilted z of I
+  /// would otherwise leak into them and tilt the base a little more with every point (a tilted base
+  /// pushing 15 N at 0.18 m above I leans further).
+  bool level_attitude = true;
   /// Horizontal distance [m] the reference may lead the estimated base: the platform's 20 mm lateral
   /// travel five times over; a base held back (by a wall, a gust) cannot wind the reference up.
   double max_horizontal_lead = 0.10;

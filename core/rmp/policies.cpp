@@ -49,15 +49,16 @@ PolicyValue ee_navigation(const PolicyInputs& in, const geometry::RobotExtrinsic
 PolicyValue spring_loading(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
                            const SpringLoadingParams& p) {
   PolicyValue out;
-  const Eigen::Matrix3d R_OS = in.X_OI.rotation() * extrinsics.X_IS.rotation();
-  out.R_XC = R_OS.transpose();
+  // Task axes: O's (gravity-aligned), R_XC = I. Raising the base by dz shortens p_ST's z by about dz
+  // (exactly along z_S; O's z is within the base's tilt of it), so the compression grows by dz. Pushing
+  // along z_S instead would, once the 15 N push tilts the base, drag the base reference sideways at
+  // sin(tilt) times the loading speed.
+  (void)extrinsics;
   if (!in.has_tool_pose) {
     return out;
   }
-  // Raising the base along z_S by dz shortens p_ST's z by dz, so the compression grows by dz.
   const double compression = p.unloaded_height - in.X_ST.translation().z() - in.spring_tare;
-  const double v_z_S = (out.R_XC * in.v_OI_O).z();
-  out.task.f(kZ) = attractor_accel(p.set_point - compression, v_z_S, p.attractor);
+  out.task.f(kZ) = attractor_accel(p.set_point - compression, in.v_OI_O.z(), p.attractor);
   out.task.metric(kZ) = p.weight * std::exp(-p.decay * std::max(0.0, compression - p.set_point));
   out.valid = true;
   return out;
@@ -80,19 +81,19 @@ PolicyValue depth_servoing(const PolicyInputs& in, const DepthServoingParams& p)
 
 PolicyValue ee_following(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
                          const EeFollowingParams& p) {
-  PolicyValue out;
-  const Eigen::Matrix3d R_OS = in.X_OI.rotation() * extrinsics.X_IS.rotation();
-  const Eigen::Matrix3d R_SO = R_OS.transpose();
-  out.R_XC = R_SO;
+  PolicyValue out;  // task axes: O's (gravity-aligned); R_XC = I
   if (!in.has_tool_pose) {
     return out;
   }
-  // x = -p_ST, x_0 = 0: the error is p_ST. Its rate is the base's velocity relative to the tool's.
+  // x = -(horizontal offset of T from S), x_0 = 0, in O. Taken horizontally, not along S's axes: pushing
+  // 15 N at 0.18 m above I tilts the base, and h_0 x tilt (12 mm at 0.1 rad) would read as an offset that
+  // no base motion removes (the base would chase its own lean). Its rate is the base's velocity relative
+  // to the tool's commanded one.
+  const Eigen::Matrix3d R_OS = in.X_OI.rotation() * extrinsics.X_IS.rotation();
+  const Eigen::Vector3d p_ST_O = R_OS * in.X_ST.translation();
   const Eigen::Vector3d v_tool_B(in.v_ee_B.x(), in.v_ee_B.y(), 0.0);
-  const Eigen::Vector3d v_tool_S = R_SO * (in.X_BO.rotation().transpose() * v_tool_B);
-  const Eigen::Vector3d v_rel_S = R_SO * in.v_OI_O - v_tool_S;
-  const Eigen::Vector2d error = in.X_ST.translation().head<2>();
-  out.task.f.head<2>() = attractor_accel<2>(error, v_rel_S.head<2>(), p.attractor);
+  const Eigen::Vector3d v_rel_O = in.v_OI_O - in.X_BO.rotation().transpose() * v_tool_B;
+  out.task.f.head<2>() = attractor_accel<2>(p_ST_O.head<2>(), v_rel_O.head<2>(), p.attractor);
   out.task.metric(kX) = p.weight;
   out.task.metric(kY) = p.weight;
   out.valid = true;

@@ -14,7 +14,7 @@
 //   ee_navigation   p_BT (x, y) = (X_BO X_OI X_IS X_ST).p     target (x, y) in B  commanded EE velocity in B
 //   spring_loading  base z in S: compression c = h_0 - z(p_ST) c*                 base velocity along z_S
 //   depth_servoing  base z in I: d = depth - platform offset   contact distance   base velocity along z_I
-//   ee_following    -p_ST (x, y) in S (base relative to tool)  0                  base minus EE velocity, in S
+//   ee_following    -(R_OS p_ST) (x, y) in O, horizontal       0                  base minus EE velocity, in O
 //   prism_tracking  d = n . (p_BP - p_BI), n = normalize(e_z x (p_BI - p_B_station)), on I's yaw
 //
 // Spring loading's metric is w exp(-k max(0, c - c*)) (SPEC 4): once the springs are over-compressed the

@@ -25,9 +25,10 @@ struct EeNavigationParams {
 
 /// Spring loading: compression c = h_0 - z(p_ST) toward c*, executed by the base along S's z.
 struct SpringLoadingParams {
-  /// alpha 0.5 m/s^2, c 5 mm: k = 144 s^-2, beta 24 1/s (critical); saturated approach 21 mm/s, slow
-  /// enough to load the springs without a bounce.
-  AttractorParams attractor{0.5, 24.0, 0.005};
+  /// alpha 2 m/s^2, c 5 mm, beta 24 1/s. The policy drives the base *reference* (the impedance
+  /// controller's K = m Kp = 26 N/m turns a reference lead into force), so 15 N needs a lead of about
+  /// 0.5 m: the saturated reference speed alpha/beta = 83 mm/s builds it in about 6 s (0.5 m/s^2 took 20 s).
+  AttractorParams attractor{2.0, 24.0, 0.005};
   double weight = 1.0;           ///< metric on z (paper Table 3: diag 0,0,1,0,0,0)
   double set_point = 0.015;      ///< c* [m]: half the 30 mm travel, 15 N at k_z 1000 N/m (SPEC 6)
   double unloaded_height = 0.120;  ///< h_0 [m]: z of p_ST with unloaded springs (robot nominal geometry)
@@ -46,9 +47,10 @@ struct DepthServoingParams {
   /// Depth reading minus this is the platform top's distance to the ceiling [m]: depth camera at I's
   /// origin, platform top 0.06 + 0.120 m above it (robot nominal geometry).
   double platform_offset = 0.180;
-  /// Target distance [m]: 5 mm into the ceiling, so contact is made for certain and the springs carry a
-  /// light preload before spring loading takes over.
-  double contact_distance = -0.005;
+  /// Target distance [m]: 15 mm into the ceiling, so contact is made for certain despite a few mm of
+  /// calibration error in the depth camera's and the IMU's position; the sequencer hands over to spring
+  /// loading at 3 mm of compression.
+  double contact_distance = -0.015;
 };
 
 /// End-effector following: the base center relative to the tool, -p_ST (x, y) in S, toward zero.

@@ -298,10 +298,11 @@ void MissionSequencer::advance(const SequencerInputs& in) {
       const Eigen::Vector3d goal = transit_goal();
       const bool there = (p_BI_ - goal).head<2>().norm() < params_.transit_tolerance &&
                          std::abs(p_BI_.z() - goal.z()) < params_.position_tolerance;
-      if (there) {
+      if (there && in.global_aligned) {
         enter(Phase::kDepthServo, t, "below " + targets_[*current_].id + ": approaching the ceiling");
       } else if (elapsed > params_.transit_timeout) {
-        finish_target(TargetStatus::kFailed, t, "transit timed out after " + seconds(elapsed));
+        finish_target(TargetStatus::kFailed, t, "transit timed out after " + seconds(elapsed) +
+                                                    (in.global_aligned ? "" : " (no alignment with the total station)"));
         next_target(t, targets_[*current_].id + " failed: transit timed out");
       }
       break;

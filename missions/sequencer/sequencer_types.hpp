@@ -86,6 +86,10 @@ struct SequencerInputs {
   TimeNs vio_age_ns = 0;      ///< age of the newest VIO measurement
   bool sensors_ok = true;     ///< every sensor at its nominal rate (PREFLIGHT)
   bool estimator_ok = true;   ///< estimator converged and not diverged
+  /// The global graph has aligned O with B (X_BO is known, not a guess). Takeoff and the first transit
+  /// start on the guess (the climb alone leaves the yaw unobservable; the transit's horizontal motion
+  /// aligns it); a point is approached (DEPTH_SERVO) only once aligned.
+  bool global_aligned = true;
   bool robot_link_ok = true;
   bool operator_link_ok = true;
   bool landed = false;        ///< on the ground (contact with the floor)

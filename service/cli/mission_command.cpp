@@ -1,11 +1,14 @@
 #include "service/cli/mission_command.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "config/estimator_config.hpp"
 #include "config/scenario_config.hpp"
 #include "missions/plan/plan_format.hpp"
 #include "service/runtime/lockstep_mission.hpp"
@@ -23,6 +26,7 @@ struct MissionOptions {
   std::string stakeout;
   std::string trace;
   std::string state = "perfect";
+  std::string estimator = "deploy/config/estimator.json";
   double max_time = 3600.0;
   bool quiet = false;
 };
@@ -62,6 +66,7 @@ int run(const MissionOptions& o) {
   options.params.extrinsics = scenario.cad_extrinsics;
   options.params.p_B_station = scenario.station;
   options.perfect_state = o.state == "perfect";
+  if (!options.perfect_state) options.estimator = config::load_estimator_params(o.estimator);
   options.max_sim_time = o.max_time;
   if (!o.quiet) {
     options.progress = [](const runtime::CycleRecord& r) {
@@ -74,15 +79,19 @@ int run(const MissionOptions& o) {
     trace.open(o.trace);
     if (!trace) throw CLI::Error("io", "cannot write " + o.trace, 2);
     trace << "t_s,phase,believed_x,believed_y,believed_z,true_x,true_y,true_z,target_error_mm,compression_mm,"
-             "base_x,base_y,base_z,policies\n";
+             "base_x,base_y,base_z,prism_age_ms,vio_age_ms,ee_vx,ee_vy,ee_wz,p_ST_x,p_ST_y,tilt_deg,policies\n";
     options.trace = [&trace](const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
       const Eigen::Vector3d p_true = robot.X_BT().translation();
       const Eigen::Vector3d p_BI = robot.X_BI().translation();
       char line[512];
-      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%s\n",
+      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s\n",
                     to_seconds(r.t_ns), std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.p_BT.x(),
                     r.p_BT.y(), r.p_BT.z(), p_true.x(), p_true.y(), p_true.z(), r.tool_error * 1e3,
-                    r.compression * 1e3, p_BI.x(), p_BI.y(), p_BI.z(), policy_list(r.sequencer.policies).c_str());
+                    r.compression * 1e3, p_BI.x(), p_BI.y(), p_BI.z(),
+                    std::min(1e9, r.prism_age_ns * 1e-6), std::min(1e9, r.vio_age_ns * 1e-6), r.navigation->telemetry.ee_velocity_B.x(),
+                    r.navigation->telemetry.ee_velocity_B.y(), r.navigation->telemetry.ee_velocity_B.z(), robot.X_ST().translation().x(),
+                    robot.X_ST().translation().y(),
+                    std::acos(std::clamp(robot.X_BI().rotation()(2, 2), -1.0, 1.0)) * 180.0 / M_PI, policy_list(r.sequencer.policies).c_str());
       trace << line;
     };
   }
@@ -143,9 +152,11 @@ void add_mission_command(CLI::App& app) {
   cmd->add_option("--stakeout", o->stakeout, "stake-out report (CSV) to write");
   cmd->add_option("--trace", o->trace, "flight log (CSV, one row per 200 Hz cycle, with the ground truth)");
   cmd->add_option("--state", o->state,
-                  "state source: perfect (ground truth, the paper's motion capture)")
-      ->check(CLI::IsMember({"perfect"}))
+                  "state source: estimator (the dual-graph fusion of the robot's sensors) or perfect (ground "
+                  "truth, the paper's motion capture)")
+      ->check(CLI::IsMember({"estimator", "perfect"}))
       ->capture_default_str();
+  cmd->add_option("--estimator", o->estimator, "estimator parameters (JSON)")->capture_default_str();
   cmd->add_option("--max-time", o->max_time, "sensor-time limit [s]")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress line on stderr");
   cmd->callback([o] {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "drivers/sim/mock_robot.hpp"
+#include "service/runtime/estimator_state_source.hpp"
 #include "service/runtime/perfect_state_source.hpp"
 
 namespace plumbline::runtime {
@@ -26,7 +27,15 @@ LockstepResult run_lockstep_mission(const std::string& mission_id, const mission
   const auto wall_start = std::chrono::steady_clock::now();
   drivers::sim::MockRobot robot(scenario);
   PerfectStateSource perfect(robot);
-  StateSource& state = perfect;
+  EstimatorStateSource estimated(options.estimator, scenario.cad_extrinsics);
+  if (!options.estimator.closed_form_global_init) {
+    // The paper's method: a guessed initial yaw (zero) at the measured start position.
+    estimated.set_initial_X_BO(geometry::RigidTransform(scenario.start.home));
+  } else {
+    // Until the alignment: the heading the robot was placed at (the operator's guess).
+    estimated.set_heading_guess(scenario.start.yaw);
+  }
+  StateSource& state = options.perfect_state ? static_cast<StateSource&>(perfect) : estimated;
   MissionRuntime runtime(options.params, targets_of(plan), robot, state);
 
   LockstepResult result;
@@ -36,9 +45,12 @@ LockstepResult run_lockstep_mission(const std::string& mission_id, const mission
   TimeNs next_progress = robot.now();
   TimeNs takeoff = -1, landing = -1;
 
-  // A first cycle so the sensors have spoken before the mission starts its preflight.
-  for (long k = 0; k < steps_per_cycle * 20; ++k) robot.step();
-  runtime.cycle();
+  // One second on the ground before the start: the sensors have spoken and the spring tare is averaged
+  // over the tool camera's samples (as the robot stands while the operator prepares the mission).
+  for (int c = 0; c < 200; ++c) {
+    for (long k = 0; k < steps_per_cycle; ++k) robot.step();
+    runtime.cycle();
+  }
   const missions::CommandResult started = runtime.start();
   if (!started.ok) {
     result.end_reason = started.message;

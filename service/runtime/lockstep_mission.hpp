@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/estimation/estimator_params.hpp"
 #include "drivers/sim/mock_robot.hpp"
 #include "drivers/sim/scenario.hpp"
 #include "missions/plan/plan.hpp"
@@ -18,7 +19,9 @@ namespace plumbline::runtime {
 struct LockstepOptions {
   RuntimeParams params;
   /// Ground truth as the state (the paper's motion capture) instead of the estimator.
-  bool perfect_state = true;
+  bool perfect_state = false;
+  /// The estimator's parameters (deploy/config/estimator.json) when perfect_state is false.
+  estimation::EstimatorParams estimator;
   /// Stop after this much sensor time even if the mission has not ended [s].
   double max_sim_time = 3600.0;
   /// Called about once per simulated second with the latest cycle (progress output).

@@ -95,7 +95,8 @@ const CycleRecord& MissionRuntime::cycle() {
   in.prism_age_ns = age(t, prism_t_);
   in.vio_age_ns = age(t, vio_t_);
   in.sensors_ok = imu_t_ >= 0 && age(t, imu_t_) < 50 * kNsPerMillisecond && prism_t_ >= 0 && vio_t_ >= 0;
-  in.estimator_ok = est.healthy && est.initialized;
+  in.estimator_ok = est.healthy;
+  in.global_aligned = est.initialized;
   in.robot_link_ok = robot_link_ok_;
   in.operator_link_ok = operator_link_ok_;
   const Eigen::Vector3d v_B = est.X_BO.rotation() * est.v_OI_O;

@@ -24,3 +24,18 @@ set_tests_properties(cli_plan_convert_columns PROPERTIES LABELS unit PASS_REGULA
 
 add_test(NAME cli_plan_unknown_format COMMAND plumbline plan validate ${_examples}/bracket-20.csv --format pdf)
 set_tests_properties(cli_plan_unknown_format PROPERTIES LABELS unit WILL_FAIL ON)
+
+# A whole mission in lock-step: exit 0, the summary line, the stake-out CSV written.
+add_test(NAME cli_mission_single_point
+  COMMAND plumbline mission --plan ${_examples}/single-point.json --seed 3 --quiet
+          --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json
+          --report ${CMAKE_CURRENT_BINARY_DIR}/mission-report.json --stakeout ${CMAKE_CURRENT_BINARY_DIR}/stakeout.csv)
+set_tests_properties(cli_mission_single_point PROPERTIES LABELS integration
+  PASS_REGULAR_EXPRESSION "mission ended: 1 points: 1 IN, 0 OUT, 0 SKIPPED, 0 FAILED")
+add_test(NAME cli_mission_bad_plan COMMAND plumbline mission --plan ${_bad_csv} --seed 1 --quiet
+         --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json)
+set_tests_properties(cli_mission_bad_plan PROPERTIES LABELS unit WILL_FAIL ON)
+add_test(NAME cli_mission_bad_plan_names_the_line COMMAND plumbline mission --plan ${_bad_csv} --seed 1 --quiet
+         --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json)
+set_tests_properties(cli_mission_bad_plan_names_the_line PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "bad-plan.csv:3:3: northing")

@@ -19,3 +19,11 @@ plumbline_test(NAME service_ws_tests LABEL integration
 if(TARGET plumbline::service_app)
   add_subdirectory(app)
 endif()
+
+# Whole missions in lock-step against the mock robot (service/runtime).
+if(TARGET plumbline::service_runtime)
+  plumbline_test(NAME service_lockstep_mission_tests LABEL integration
+    SOURCES runtime/lockstep_mission_test.cpp
+    DEPS plumbline::service_runtime plumbline::scenario_config plumbline::missions_plan)
+  target_compile_definitions(service_lockstep_mission_tests PRIVATE PLUMBLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

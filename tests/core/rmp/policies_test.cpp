@@ -100,10 +100,11 @@ TEST(Policies, SpringLoadingPushesUpToItsSetPointAndItsMetricDecaysAbove) {
   v = spring_loading(in, kExtrinsics, p);
   EXPECT_LT(v.task.f.z(), 0.0);
   EXPECT_NEAR(v.task.metric.z(), p.weight * std::exp(-p.decay * 0.005), 1e-12);
-  // Tilted base: the task frame is S, J = R_SO on both blocks.
+  // Tilted base: the task axes stay O's (gravity-aligned), J = I: pushing along a tilted z_S would drag
+  // the reference sideways.
   in.X_OI.set_rotation(geometry::exp_so3(Eigen::Vector3d(0.1, -0.05, 0.7)));
   v = spring_loading(in, kExtrinsics, p);
-  EXPECT_TRUE(v.R_XC.isApprox((in.X_OI.rotation() * kExtrinsics.X_IS.rotation()).transpose(), 1e-15));
+  EXPECT_EQ(v.R_XC, Eigen::Matrix3d::Identity());
 }
 
 TEST(Policies, DepthServoingApproachesTheContactDistance) {
@@ -128,6 +129,16 @@ TEST(Policies, EndEffectorFollowingCentersTheBaseUnderTheTool) {
   in.v_OI_O = Eigen::Vector3d(0.03, 0.01, 0.0);
   in.v_ee_B = Eigen::Vector2d(0.03, 0.01);
   EXPECT_LT(ee_following(in, kExtrinsics, p).task.f.norm(), 1e-15);
+  // A tilted base: the offset is taken horizontally in O (R_OS p_ST), so the lean of p_ST's z does not
+  // read as a lateral offset.
+  in.v_OI_O.setZero();
+  in.v_ee_B.setZero();
+  in.X_ST = RigidTransform(Eigen::Vector3d(0.0, 0.0, 0.110));
+  in.X_OI.set_rotation(geometry::exp_so3(Eigen::Vector3d(0.05, 0.0, 0.0)));
+  const PolicyValue tilted = ee_following(in, kExtrinsics, p);
+  const Eigen::Vector3d p_ST_O = in.X_OI.rotation() * kExtrinsics.X_IS.rotation() * in.X_ST.translation();
+  EXPECT_EQ(tilted.R_XC, Eigen::Matrix3d::Identity());
+  EXPECT_NEAR(tilted.task.f.head<2>().normalized().dot(p_ST_O.head<2>().normalized()), 1.0, 1e-12);
 }
 
 TEST(Policies, PrismJacobianMatchesANumericalOne) {

@@ -1,0 +1,77 @@
+// Whole missions against the mock robot in lock-step, as `plumbline mission` flies them: takeoff to
+// landing, every point marked within its tolerance, deterministic for a seed, and the 20-point plan at
+// more than 100 points per hour of flight. The state is the mock's ground truth (the paper's motion
+// capture), so these judge navigation, contact and the sequencer apart from the estimator.
+
+#include <gtest/gtest.h>
+
+#include "config/scenario_config.hpp"
+#include "missions/plan/plan_format.hpp"
+#include "service/runtime/lockstep_mission.hpp"
+
+namespace plumbline::runtime {
+namespace {
+
+const std::string kRoot = PLUMBLINE_SOURCE_DIR;
+
+missions::Plan load_plan(const std::string& name) {
+  const missions::PlanParseResult r = missions::parse_plan_file(kRoot + "/missions/examples/" + name, std::nullopt, {});
+  EXPECT_TRUE(r.ok()) << name;
+  return *r.plan;
+}
+
+LockstepResult fly(const std::string& plan_name, std::uint64_t seed) {
+  drivers::sim::Scenario scenario = config::load_scenario(kRoot + "/missions/scenarios/default.json");
+  scenario.seed = seed;
+  LockstepOptions options;
+  options.params.extrinsics = scenario.cad_extrinsics;
+  options.params.p_B_station = scenario.station;
+  options.perfect_state = true;
+  options.max_sim_time = 1200.0;
+  return run_lockstep_mission("test", load_plan(plan_name), scenario, options);
+}
+
+TEST(LockstepMission, SinglePointIsMarkedWithinToleranceForEverySeed) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const LockstepResult r = fly("single-point.json", seed);
+    ASSERT_TRUE(r.finished) << "seed " << seed << ": " << r.end_reason;
+    ASSERT_EQ(r.report.points.size(), 1u);
+    const missions::StakeoutPoint& p = r.report.points[0];
+    EXPECT_EQ(p.verdict, "IN") << "seed " << seed << ": " << p.reason;
+    // Believed: under the 1 mm convergence threshold. True: within the 5 mm tolerance (the believed tip
+    // carries the calibration error of the CAD extrinsics).
+    EXPECT_LT(r.report.summary.offset_mean, 1.5e-3) << "seed " << seed;
+    ASSERT_TRUE(r.report.summary.true_offset_mean.has_value());
+    EXPECT_LT(*r.report.summary.true_offset_mean, 5e-3) << "seed " << seed;
+    EXPECT_EQ(r.transitions.back().to, missions::Phase::kDone);
+  }
+}
+
+TEST(LockstepMission, TheSameSeedFliesTheSameMission) {
+  const LockstepResult a = fly("single-point.json", 7);
+  const LockstepResult b = fly("single-point.json", 7);
+  ASSERT_EQ(a.transitions.size(), b.transitions.size());
+  for (std::size_t i = 0; i < a.transitions.size(); ++i) {
+    EXPECT_EQ(a.transitions[i].t_ns, b.transitions[i].t_ns);
+    EXPECT_EQ(a.transitions[i].reason, b.transitions[i].reason);
+  }
+  ASSERT_EQ(a.marks.size(), 1u);
+  ASSERT_EQ(b.marks.size(), 1u);
+  EXPECT_EQ(a.marks[0].p_BT, b.marks[0].p_BT);
+}
+
+TEST(LockstepMission, TheBracketPlanIsMarkedWholeAtMoreThanAHundredPointsPerHour) {
+  const LockstepResult r = fly("bracket-20.csv", 1);
+  ASSERT_TRUE(r.finished) << r.end_reason;
+  EXPECT_EQ(r.report.summary.in, 20u);
+  ASSERT_GT(r.flight_time, 0.0);
+  EXPECT_GT(3600.0 * 20.0 / r.flight_time, 100.0) << "flight time " << r.flight_time << " s";
+  // Every mark was made with its believed error under the convergence threshold.
+  for (const missions::StakeoutPoint& p : r.report.points) {
+    ASSERT_TRUE(p.marked) << p.id;
+    EXPECT_LT(p.offset, 1.5e-3) << p.id;
+  }
+}
+
+}  // namespace
+}  // namespace plumbline::runtime
