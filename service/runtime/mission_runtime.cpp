@@ -69,7 +69,9 @@ const CycleRecord& MissionRuntime::cycle() {
     compression_tare_ += (raw_compression - compression_tare_) / static_cast<double>(tare_samples_);
   }
   const double compression = tool_fresh ? std::max(0.0, raw_compression - compression_tare_) : 0.0;
-  if (!home_known_) {
+  // Home is where the robot stands before takeoff; re-taken while it stands, as the estimate's X_BO
+  // becomes known (the first prism measurement) only after the first cycles.
+  if (!home_known_ || phase_before == missions::Phase::kIdle || phase_before == missions::Phase::kPreflight) {
     home_ = X_BI.translation();
     home_known_ = true;
   }
