@@ -5,7 +5,11 @@
 #include <iostream>
 #include <memory>
 
+#include <filesystem>
+
+#include "config/estimator_config.hpp"
 #include "config/scenario_config.hpp"
+#include "service/cli/mission_experiments.hpp"
 #include "service/cli/ablation_experiment.hpp"
 #include "service/cli/experiment_command.hpp"
 
@@ -46,6 +50,90 @@ int run_ablation_command(const AblationArgs& args) {
   return out ? 0 : 2;
 }
 
+struct MissionArgs {
+  experiments::MissionExperiment experiment = experiments::MissionExperiment::kAbsolute;
+  std::string config = "default";
+  int seeds = 3;
+  std::uint64_t first_seed = 1;
+  int trials = 40;
+  int flights = 5;
+  std::string out;
+  std::string plots;
+  std::string state = "estimator";
+  std::string scenario = "missions/scenarios/default.json";
+  std::string estimator = "deploy/config/estimator.json";
+};
+
+int run_mission_experiment_command(const MissionArgs& args, const std::string& name) {
+  experiments::MissionExperimentOptions o;
+  try {
+    o.scenario = config::load_scenario(args.scenario);
+    o.estimator = config::load_estimator_params(args.estimator);
+  } catch (const std::exception& e) {
+    std::cerr << "plumbline experiment " << name << ": " << e.what() << "\n";
+    return 2;
+  }
+  o.experiment = args.experiment;
+  o.config = args.config;
+  o.scenario_file = args.scenario;
+  o.perfect_state = args.state == "perfect";
+  o.seeds = args.seeds;
+  o.first_seed = args.first_seed;
+  o.trials = args.trials;
+  o.flights = args.flights;
+  o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
+  nlohmann::json result;
+  try {
+    result = experiments::run_mission_experiment(o);
+  } catch (const std::exception& e) {
+    std::cerr << "plumbline experiment " << name << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::ofstream out(args.out);
+  out << result.dump(2) << "\n";
+  if (!out) {
+    std::cerr << "plumbline experiment " << name << ": cannot write " << args.out << "\n";
+    return 2;
+  }
+  std::cerr << result.at("id").get<std::string>() << " (" << args.config << "): " << result.at("metrics").dump()
+            << "; wrote " << args.out << std::endl;
+  if (!args.plots.empty()) {
+    std::filesystem::create_directories(args.plots);
+    std::cerr << "plot: " << experiments::plot_mission_experiment(result, args.plots) << std::endl;
+  }
+  return 0;
+}
+
+void add_mission_experiment(CLI::App& experiment, const std::string& name, const std::string& help,
+                            experiments::MissionExperiment which) {
+  auto args = std::make_shared<MissionArgs>();
+  args->experiment = which;
+  CLI::App* cmd = experiment.add_subcommand(name, help);
+  cmd->add_option("--config", args->config, "paper (the published method) or default (ours)")
+      ->check(CLI::IsMember({"paper", "default"}))
+      ->capture_default_str();
+  cmd->add_option("--seeds", args->seeds, "Number of seeds")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--first-seed", args->first_seed, "First seed");
+  cmd->add_option("--out", args->out, "Result JSON file")->required();
+  cmd->add_option("--plots", args->plots, "Folder for the figure (SVG)");
+  cmd->add_option("--state", args->state, "estimator, or perfect (ground truth: the paper's motion capture)")
+      ->check(CLI::IsMember({"estimator", "perfect"}))
+      ->capture_default_str();
+  cmd->add_option("--scenario", args->scenario, "Scenario file")->check(CLI::ExistingFile)->capture_default_str();
+  cmd->add_option("--estimator", args->estimator, "Estimator parameters of the default configuration")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  if (which == experiments::MissionExperiment::kEeConvergence) {
+    cmd->add_option("--trials", args->trials, "Points per flight (paper: 40)")->check(CLI::PositiveNumber);
+  } else {
+    cmd->add_option("--flights", args->flights, "Flights per seed")->check(CLI::PositiveNumber);
+  }
+  cmd->callback([args, name]() {
+    const int code = run_mission_experiment_command(*args, name);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
 }  // namespace
 
 void add_experiment_command(CLI::App& app) {
@@ -65,6 +153,13 @@ void add_experiment_command(CLI::App& app) {
     const int code = run_ablation_command(*args);
     if (code != 0) throw CLI::RuntimeError(code);
   });
+  add_mission_experiment(*experiment, "ee-convergence",
+                         "E2: end-effector convergence, deviation at NAVIGATE start, time to 1 mm, final deviation",
+                         experiments::MissionExperiment::kEeConvergence);
+  add_mission_experiment(*experiment, "absolute", "E3: absolute accuracy of single points over several flights",
+                         experiments::MissionExperiment::kAbsolute);
+  add_mission_experiment(*experiment, "relative", "E4: relative accuracy of the 100 mm square after rigid alignment",
+                         experiments::MissionExperiment::kRelative);
 }
 
 }  // namespace plumbline::cli

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "drivers/sim/mock_robot.hpp"
 #include "service/runtime/estimator_state_source.hpp"
 #include "service/runtime/perfect_state_source.hpp"
@@ -29,8 +31,12 @@ LockstepResult run_lockstep_mission(const std::string& mission_id, const mission
   PerfectStateSource perfect(robot);
   EstimatorStateSource estimated(options.estimator, scenario.cad_extrinsics);
   if (!options.estimator.closed_form_global_init) {
-    // The paper's method: a guessed initial yaw (zero) at the measured start position.
-    estimated.set_initial_X_BO(geometry::RigidTransform(scenario.start.home));
+    // The paper's method: a guessed X_BO, here the heading the robot was placed at (plus the guess's
+    // error) at its surveyed home; O starts at the VIO camera's first pose, gravity-aligned.
+    const Eigen::Matrix3d R_BO =
+        Eigen::AngleAxisd(scenario.start.yaw + options.yaw_guess_error, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d p_BV = robot.X_BI().translation() + R_BO * scenario.cad_extrinsics.X_IV.translation();
+    estimated.set_initial_X_BO(geometry::RigidTransform(R_BO, p_BV));
   } else {
     // Until the alignment: the heading the robot was placed at (the operator's guess).
     estimated.set_heading_guess(scenario.start.yaw);

@@ -22,6 +22,8 @@ struct LockstepOptions {
   bool perfect_state = false;
   /// The estimator's parameters (deploy/config/estimator.json) when perfect_state is false.
   estimation::EstimatorParams estimator;
+  /// Without the closed-form alignment (the paper's method): the error of the guessed yaw [rad].
+  double yaw_guess_error = 0.0;
   /// Stop after this much sensor time even if the mission has not ended [s].
   double max_sim_time = 3600.0;
   /// Called about once per simulated second with the latest cycle (progress output).

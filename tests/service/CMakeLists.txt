@@ -27,3 +27,8 @@ if(TARGET plumbline::service_runtime)
     DEPS plumbline::service_runtime plumbline::scenario_config plumbline::missions_plan)
   target_compile_definitions(service_lockstep_mission_tests PRIVATE PLUMBLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+if(TARGET plumbline::plumbline_experiments)
+  plumbline_test(NAME service_mission_experiments_tests LABEL integration
+    SOURCES runtime/mission_experiments_test.cpp
+    DEPS plumbline::plumbline_experiments plumbline::scenario_config plumbline::plumbline_config)
+endif()
