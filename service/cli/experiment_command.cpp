@@ -125,7 +125,7 @@ void add_mission_experiment(CLI::App& experiment, const std::string& name, const
       ->capture_default_str();
   if (which == experiments::MissionExperiment::kEeConvergence) {
     cmd->add_option("--trials", args->trials, "Points per flight (paper: 40)")->check(CLI::PositiveNumber);
-  } else {
+  } else if (which == experiments::MissionExperiment::kAbsolute || which == experiments::MissionExperiment::kRelative) {
     cmd->add_option("--flights", args->flights, "Flights per seed")->check(CLI::PositiveNumber);
   }
   cmd->callback([args, name]() {
@@ -160,6 +160,11 @@ void add_experiment_command(CLI::App& app) {
                          experiments::MissionExperiment::kAbsolute);
   add_mission_experiment(*experiment, "relative", "E4: relative accuracy of the 100 mm square after rigid alignment",
                          experiments::MissionExperiment::kRelative);
+  add_mission_experiment(*experiment, "dropout",
+                         "E5: the estimate through a prism dropout (jump on return) and a VIO dropout (drift)",
+                         experiments::MissionExperiment::kDropout);
+  add_mission_experiment(*experiment, "yaw-init", "E6: global yaw convergence from a good and a bad initial guess",
+                         experiments::MissionExperiment::kYawInit);
 }
 
 }  // namespace plumbline::cli

@@ -19,6 +19,8 @@ const char* experiment_key(MissionExperiment e) {
     case MissionExperiment::kEeConvergence: return "ee-convergence";
     case MissionExperiment::kAbsolute: return "absolute";
     case MissionExperiment::kRelative: return "relative";
+    case MissionExperiment::kDropout: return "dropout";
+    case MissionExperiment::kYawInit: return "yaw-init";
   }
   return "";
 }
@@ -28,6 +30,8 @@ const char* experiment_id(MissionExperiment e) {
     case MissionExperiment::kEeConvergence: return "E2";
     case MissionExperiment::kAbsolute: return "E3";
     case MissionExperiment::kRelative: return "E4";
+    case MissionExperiment::kDropout: return "E5";
+    case MissionExperiment::kYawInit: return "E6";
   }
   return "";
 }
@@ -143,6 +147,52 @@ class ConvergenceRecorder {
   bool open_ = false;
 };
 
+double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+/// E6: the global yaw error over a flight, and when it last exceeded 0.2 deg.
+struct YawRecorder {
+  TimeNs last_above = 0;
+  TimeNs end = 0;
+  std::vector<double> curve_deg;  // every 0.5 s
+  void operator()(const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
+    const double e = std::abs(std::remainder(yaw_of(r.state.X_BO.rotation()) - yaw_of(robot.X_BO().rotation()),
+                                             2.0 * M_PI)) * 180.0 / M_PI;
+    if (e >= 0.2 || !r.state.initialized) last_above = r.t_ns;
+    if (r.t_ns % (500 * kNsPerMillisecond) == 0) curve_deg.push_back(e);
+    end = r.t_ns;
+  }
+};
+
+/// E5: the estimate's base error around the scripted dropouts.
+struct DropoutRecorder {
+  double prism_back_s = 0.0, vio_lost_s = 0.0, vio_back_s = 0.0;
+  bool have_last = false;
+  Eigen::Vector3d last_error = Eigen::Vector3d::Zero();
+  double max_jump = 0.0;
+  std::optional<Eigen::Vector3d> p_error_at_vio_loss, p_error_at_vio_back;
+  std::optional<double> yaw_error_at_vio_loss, yaw_error_at_vio_back;
+  void operator()(const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
+    const double t = to_seconds(r.t_ns);
+    const geometry::RigidTransform X_BI_est = r.state.X_BO * r.state.X_OI;
+    const Eigen::Vector3d error = X_BI_est.translation() - robot.X_BI().translation();
+    const double yaw_error =
+        std::remainder(yaw_of(X_BI_est.rotation()) - yaw_of(robot.X_BI().rotation()), 2.0 * M_PI);
+    if (have_last && t >= prism_back_s && t <= prism_back_s + 2.0) {
+      max_jump = std::max(max_jump, (error - last_error).norm());
+    }
+    if (!p_error_at_vio_loss && t >= vio_lost_s) {
+      p_error_at_vio_loss = error;
+      yaw_error_at_vio_loss = yaw_error;
+    }
+    if (!p_error_at_vio_back && t >= vio_back_s) {
+      p_error_at_vio_back = error;
+      yaw_error_at_vio_back = yaw_error;
+    }
+    last_error = error;
+    have_last = true;
+  }
+};
+
 }  // namespace
 
 json run_mission_experiment(const MissionExperimentOptions& o) {
@@ -179,6 +229,60 @@ json run_mission_experiment(const MissionExperimentOptions& o) {
       }
       if (o.progress) o.progress("E2 seed " + std::to_string(seed) + ": " + std::to_string(recorder.trials().size()) +
                                  " trials, " + r.end_reason);
+      continue;
+    }
+    if (o.experiment == MissionExperiment::kYawInit) {
+      scenario.seed = seed;
+      const missions::Plan plan = file_plan("missions/examples/single-point.json");
+      json flight = {{"seed", seed}};
+      for (const auto& [name, guess_deg] : {std::pair<const char*, double>{"good", 2.0}, {"bad", 20.0}}) {
+        YawRecorder recorder;
+        runtime::LockstepOptions l = lockstep_options(o, scenario);
+        l.yaw_guess_error = guess_deg * M_PI / 180.0;
+        l.heading_guess_error = l.yaw_guess_error;
+        l.trace = std::ref(recorder);
+        const runtime::LockstepResult r = runtime::run_lockstep_mission("e6", plan, scenario, l);
+        sim_time += r.sim_time;
+        planned += plan.points.size();
+        marked += r.report.summary.in + r.report.summary.out;
+        const double converge = to_seconds(recorder.last_above);
+        (std::string(name) == "good" ? a : b).push_back(converge);
+        flight[name] = {{"guess_error_deg", guess_deg}, {"converge_s", converge}, {"curve_deg", recorder.curve_deg},
+                        {"end_reason", r.end_reason}};
+      }
+      samples.push_back(flight);
+      if (o.progress) o.progress("E6 seed " + std::to_string(seed) + ": " + flight.dump().substr(0, 120));
+      continue;
+    }
+    if (o.experiment == MissionExperiment::kDropout) {
+      scenario.seed = seed;
+      DropoutRecorder recorder;
+      recorder.prism_back_s = 13.0;
+      recorder.vio_lost_s = 30.0;
+      recorder.vio_back_s = 31.5;
+      scenario.sensors.prism.timing.dropouts.push_back({8.0, recorder.prism_back_s});
+      scenario.sensors.vio.timing.dropouts.push_back({recorder.vio_lost_s, recorder.vio_back_s});
+      const missions::Plan plan = file_plan("missions/examples/single-point.json");
+      runtime::LockstepOptions l = lockstep_options(o, scenario);
+      l.trace = std::ref(recorder);
+      const runtime::LockstepResult r = runtime::run_lockstep_mission("e5", plan, scenario, l);
+      sim_time += r.sim_time;
+      planned += plan.points.size();
+      marked += r.report.summary.in + r.report.summary.out;
+      const double dt = recorder.vio_back_s - recorder.vio_lost_s;
+      json flight = {{"seed", seed}, {"end_reason", r.end_reason}, {"max_jump_on_return_mm", recorder.max_jump * 1e3}};
+      a.push_back(recorder.max_jump * 1e3);
+      if (recorder.p_error_at_vio_loss && recorder.p_error_at_vio_back) {
+        const double pos = (*recorder.p_error_at_vio_back - *recorder.p_error_at_vio_loss).norm() / dt;
+        const double yaw =
+            std::abs(*recorder.yaw_error_at_vio_back - *recorder.yaw_error_at_vio_loss) * 180.0 / M_PI / dt;
+        b.push_back(yaw);
+        c.push_back(pos);
+        flight["yaw_drift_deg_per_s"] = yaw;
+        flight["pos_drift_m_per_s"] = pos;
+      }
+      samples.push_back(flight);
+      if (o.progress) o.progress("E5 seed " + std::to_string(seed) + ": " + flight.dump());
       continue;
     }
     for (int f = 0; f < o.flights; ++f) {
@@ -248,6 +352,17 @@ json run_mission_experiment(const MissionExperimentOptions& o) {
     case MissionExperiment::kRelative:
       metrics = {{"rel_error_mm_mean", mean(a)}, {"squares", a.size()}};
       paper = {{"rel_error_mm_mean", 1.49}};
+      break;
+    case MissionExperiment::kDropout:
+      metrics = {{"max_jump_on_return_mm", a.empty() ? 0.0 : *std::max_element(a.begin(), a.end())},
+                 {"yaw_drift_deg_per_s_pose_loss", mean(b)},
+                 {"pos_drift_m_per_s_pose_loss", mean(c)}};
+      paper = {{"max_jump_on_return_mm", 0.0}, {"yaw_drift_deg_per_s_pose_loss", 1.2},
+               {"pos_drift_m_per_s_pose_loss", 0.004}};
+      break;
+    case MissionExperiment::kYawInit:
+      metrics = {{"yaw_converge_s_good", mean(a)}, {"yaw_converge_s_bad", mean(b)}};
+      paper = {{"note", "converges with motion and time (no figure)"}};
       break;
   }
   metrics["marked_fraction"] = planned ? static_cast<double>(marked) / static_cast<double>(planned) : 0.0;
@@ -320,6 +435,25 @@ std::string plot_mission_experiment(const json& result, const std::string& dir) 
     }
     svg << "<line x1='" << L << "' y1='" << py(10.0, ymax) << "' x2='" << W - R << "' y2='" << py(10.0, ymax)
         << "' stroke='gray' stroke-dasharray='4'/>\n";
+  } else if (id == "E6") {
+    const double xmax = 60.0, ymax = 5.0;
+    axes("E6: global yaw error, good (blue) and bad (red) initial guess", "time [s]", "yaw error [deg]", xmax, ymax);
+    for (const json& s : samples) {
+      for (const auto& [key, color] : {std::pair<const char*, const char*>{"good", "steelblue"}, {"bad", "firebrick"}}) {
+        svg << "<polyline fill='none' stroke='" << color << "' points='";
+        int i = 0;
+        for (const json& e : s.at(key).at("curve_deg")) svg << px(0.5 * i++, xmax) << "," << py(e.get<double>(), ymax) << " ";
+        svg << "'/>\n";
+      }
+    }
+  } else if (id == "E5") {
+    const double xmax = std::max<double>(1.0, static_cast<double>(samples.size())), ymax = 20.0;
+    axes("E5: largest step of the base error after the prism returns, by seed", "seed", "step [mm]", xmax, ymax);
+    int f = 0;
+    for (const json& s : samples) {
+      svg << "<circle cx='" << px(f++ + 0.5, xmax) << "' cy='" << py(s.at("max_jump_on_return_mm").get<double>(), ymax)
+          << "' r='4' fill='purple'/>\n";
+    }
   } else {
     // E4: every square's true marks relative to its design centroid, magnified 20x around the design.
     const double span = 0.16, mag = 20.0;

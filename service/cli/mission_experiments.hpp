@@ -8,6 +8,12 @@
 //                        offset of each mark. Paper: mean 6.36 mm, 75 % within 10 mm.
 //   relative (E4)        the 100 mm square, `flights` repetitions per seed: the residual of the true marks
 //                        after rigid 2-D alignment to the design. Paper: 1.49 mm.
+//   dropout (E5)         a single-point flight per seed with the prism lost for 5 s in transit and the VIO
+//                        lost for 1.5 s in contact: the largest step of the estimate's base-position error
+//                        in the 2 s after the prism returns, and the drift rates of yaw and position while
+//                        the VIO is lost. Paper: no jump; 1.2 deg/s and 0.004 m/s.
+//   yaw-init (E6)        a single-point flight per seed with a good (2 deg) and a bad (20 deg) initial yaw
+//                        guess: the time until the global yaw error stays under 0.2 deg.
 //
 // Configurations: `paper` is the paper's method as published (one node per IMU sample, guessed initial
 // yaw, no uncertainty gate); `default` is ours (keyframe smoother, closed-form alignment, gated marks).
@@ -25,7 +31,7 @@
 
 namespace plumbline::experiments {
 
-enum class MissionExperiment { kEeConvergence, kAbsolute, kRelative };
+enum class MissionExperiment { kEeConvergence, kAbsolute, kRelative, kDropout, kYawInit };
 
 struct MissionExperimentOptions {
   MissionExperiment experiment = MissionExperiment::kAbsolute;

@@ -39,7 +39,7 @@ LockstepResult run_lockstep_mission(const std::string& mission_id, const mission
     estimated.set_initial_X_BO(geometry::RigidTransform(R_BO, p_BV));
   } else {
     // Until the alignment: the heading the robot was placed at (the operator's guess).
-    estimated.set_heading_guess(scenario.start.yaw);
+    estimated.set_heading_guess(scenario.start.yaw + options.heading_guess_error);
   }
   StateSource& state = options.perfect_state ? static_cast<StateSource&>(perfect) : estimated;
   MissionRuntime runtime(options.params, targets_of(plan), robot, state);

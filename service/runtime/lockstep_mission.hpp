@@ -24,6 +24,8 @@ struct LockstepOptions {
   estimation::EstimatorParams estimator;
   /// Without the closed-form alignment (the paper's method): the error of the guessed yaw [rad].
   double yaw_guess_error = 0.0;
+  /// With it: the error of the placed heading that the provisional X_BO uses until the alignment [rad].
+  double heading_guess_error = 0.0;
   /// Stop after this much sensor time even if the mission has not ended [s].
   double max_sim_time = 3600.0;
   /// Called about once per simulated second with the latest cycle (progress output).

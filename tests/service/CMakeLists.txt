@@ -28,7 +28,7 @@ if(TARGET plumbline::service_runtime)
   target_compile_definitions(service_lockstep_mission_tests PRIVATE PLUMBLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 if(TARGET plumbline::plumbline_experiments)
-  plumbline_test(NAME service_mission_experiments_tests LABEL integration
+  plumbline_test(NAME service_mission_experiments_tests LABEL integration TIMEOUT 300
     SOURCES runtime/mission_experiments_test.cpp
     DEPS plumbline::plumbline_experiments plumbline::scenario_config plumbline::plumbline_config)
 endif()

@@ -57,5 +57,27 @@ TEST(MissionExperiments, RelativeSquareKeepsItsShape) {
   EXPECT_EQ(m["marked_fraction"], 1.0);
 }
 
+// E5 and E6 judge the estimator, so they fly on it (one flight each, about 10 s per flight).
+TEST(MissionExperiments, DropoutsNeitherThrowTheEstimateNorStopTheMission) {
+  MissionExperimentOptions o = reduced(MissionExperiment::kDropout);
+  o.perfect_state = false;
+  const nlohmann::json r = run_mission_experiment(o);
+  const nlohmann::json& m = r["metrics"];
+  EXPECT_EQ(m["marked_fraction"], 1.0);
+  EXPECT_LT(m["max_jump_on_return_mm"].get<double>(), 20.0);
+  EXPECT_LT(m["pos_drift_m_per_s_pose_loss"].get<double>(), 0.05);
+  EXPECT_LT(m["yaw_drift_deg_per_s_pose_loss"].get<double>(), 1.2);
+}
+
+TEST(MissionExperiments, TheGlobalYawConvergesFromAGoodAndABadGuess) {
+  MissionExperimentOptions o = reduced(MissionExperiment::kYawInit);
+  o.perfect_state = false;
+  const nlohmann::json r = run_mission_experiment(o);
+  const nlohmann::json& m = r["metrics"];
+  EXPECT_GT(m["yaw_converge_s_good"].get<double>(), 0.0);
+  EXPECT_LT(m["yaw_converge_s_good"].get<double>(), 30.0);
+  EXPECT_LT(m["yaw_converge_s_bad"].get<double>(), 30.0);
+}
+
 }  // namespace
 }  // namespace plumbline::experiments
