@@ -34,8 +34,10 @@ struct RuntimeParams {
   /// The pen counts as pressed when extended and the springs are compressed this much [m].
   double pen_contact_compression = 0.002;
   /// Time constant of the low-pass filter on the believed pen tip the sequencer judges convergence and
-  /// records marks with [s]: averages the tool camera's 0.5 mm per-sample noise over about 20 samples.
-  double tip_filter_time = 0.15;
+  /// records marks with [s]: averages the tool camera's 0.5 mm per-sample noise and the estimate's 1-2 mm
+  /// wander between global solves (with 0.15 s, a quarter of the estimator missions' points timed out
+  /// hovering around the 1 mm threshold).
+  double tip_filter_time = 0.4;
   /// Landed: base within this height of home and slower than landed_speed.
   double landed_height = 0.03;
   double landed_speed = 0.05;
