@@ -25,7 +25,7 @@ struct MissionOptions {
   std::string report;
   std::string stakeout;
   std::string trace;
-  std::string state = "perfect";
+  std::string state = "estimator";
   std::string estimator = "deploy/config/estimator.json";
   double max_time = 3600.0;
   bool quiet = false;

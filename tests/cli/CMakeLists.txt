@@ -27,7 +27,7 @@ set_tests_properties(cli_plan_unknown_format PROPERTIES LABELS unit WILL_FAIL ON
 
 # A whole mission in lock-step: exit 0, the summary line, the stake-out CSV written.
 add_test(NAME cli_mission_single_point
-  COMMAND plumbline mission --plan ${_examples}/single-point.json --seed 3 --quiet
+  COMMAND plumbline mission --plan ${_examples}/single-point.json --seed 3 --quiet --state perfect
           --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json
           --report ${CMAKE_CURRENT_BINARY_DIR}/mission-report.json --stakeout ${CMAKE_CURRENT_BINARY_DIR}/stakeout.csv)
 set_tests_properties(cli_mission_single_point PROPERTIES LABELS integration
