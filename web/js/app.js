@@ -227,6 +227,25 @@ class Dashboard {
     }
     if (s.target?.id !== undefined) this.map_.setActive(kFlying.includes(this.phase_) ? s.target.id : null);
     if (typeof s.tool_error_mm === "number") $("tool-error").textContent = `${s.tool_error_mm.toFixed(2)} mm`;
+    this.showChips_(s);
+  }
+
+  /// The robot's state in a few words: motors, pen, the operator link, the control loop's timing.
+  showChips_(s) {
+    const chip = (id, show, text, cls = "") => {
+      const el = $(id);
+      el.hidden = !show;
+      if (!show) return;
+      el.textContent = text;
+      el.className = `chip ${cls}`;
+    };
+    chip("chip-motors", typeof s.motors_armed === "boolean", s.motors_armed ? "motors armed" : "motors off",
+         s.motors_armed ? "hot" : "");
+    chip("chip-pen", typeof s.pen_extended === "boolean", s.pen_extended ? "pen out" : "pen in", s.pen_extended ? "good" : "");
+    chip("chip-operator", s.operator_link === false, "operator link lost", "hot");
+    const loop = s.loop;
+    chip("chip-loop", typeof loop?.period_p50_ms === "number",
+         `loop ${fixed(loop?.period_p50_ms, 1)} ms ±${fixed(loop?.jitter_p99_ms, 2)}`);
   }
 
   onTelemetry_(t) {
@@ -242,6 +261,9 @@ class Dashboard {
       values.textContent = `w ${fixed(w, 1)} · a ${fixed(a, 2)} m/s²`;
     }
     if (typeof t.tool_error_mm === "number") $("tool-error").textContent = `${t.tool_error_mm.toFixed(2)} mm`;
+    const compression = $("chip-compression");
+    compression.hidden = typeof t.compression_mm !== "number";
+    if (!compression.hidden) compression.textContent = `springs ${t.compression_mm.toFixed(1)} mm`;
     if (t.estimator || t.sensors) this.showEstimator_(t.estimator ?? {}, t.sensors ?? {});
     // p_BI (the base's IMU) and p_BT (the pen tip), believed, in B.
     const base = position(t.p_BI ?? t.base), tool = position(t.p_BT ?? t.tool);

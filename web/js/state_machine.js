@@ -3,7 +3,7 @@
 // the overrides PAUSED, ABORTING and FAILSAFE below (reachable from any flying phase).
 
 const NS = "http://www.w3.org/2000/svg";
-const W = 104, H = 24, GX = 18, GY = 16;
+const W = 104, H = 22, GX = 18, GY = 11;
 
 // [phase, column, row]: a snake through the per-target loop, the overrides on the last row.
 const kNodes = [
@@ -11,7 +11,7 @@ const kNodes = [
   ["SPRING_LOAD", 0, 1], ["DEPTH_SERVO", 1, 1], ["TRANSIT", 2, 1],
   ["NAVIGATE", 0, 2], ["MARK", 1, 2], ["RETRACT", 2, 2],
   ["DONE", 0, 3], ["LAND", 1, 3], ["RETURN", 2, 3],
-  ["PAUSED", 0, 4.3], ["ABORTING", 1, 4.3], ["FAILSAFE", 2, 4.3],
+  ["PAUSED", 0, 4.6], ["ABORTING", 1, 4.6], ["FAILSAFE", 2, 4.6],
 ];
 
 const kEdges = [
@@ -35,7 +35,7 @@ export class StateMachineView {
   constructor(container) {
     this.nodes_ = new Map();
     const width = 8 + 3 * W + 2 * GX;
-    const height = 8 + 4.3 * (H + GY) + H;
+    const height = 8 + 4.6 * (H + GY) + H;
     const svg = el("svg", { viewBox: `0 0 ${width} ${height}`, class: "sm", role: "img",
                             "aria-label": "mission state machine" });
     const defs = el("defs");
@@ -59,7 +59,7 @@ export class StateMachineView {
       svg.append(el("path", { d, class: "sm-edge", "marker-end": "url(#sm-arrow)" }));
     }
     // The overrides' band: "from any flying phase".
-    const band = box(0, 4.3);
+    const band = box(0, 4.6);
     svg.append(el("line", { x1: 4, x2: width - 4, y1: band.y - 8, y2: band.y - 8, class: "sm-rule" }));
     svg.append(el("text", { x: width - 4, y: band.y - 11, class: "sm-note", "text-anchor": "end" },
                   "operator overrides and failsafes, from any flying phase"));

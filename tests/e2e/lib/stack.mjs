@@ -91,7 +91,7 @@ export class Stack {
     const config = this.writeConfig_();
     this.robot_ = this.spawn_("mock-robot", this.robotBin_,
       ["--scenario", this.scenario_, "--domain", String(this.domain), "--seed", String(this.seed_),
-       "--speed", String(this.speed_)]);
+       "--speed", String(this.speed_), "--dds-config", path.join(this.source_, "deploy", "cyclonedds.xml")]);
     this.config_ = config;
     this.startService_();
     await this.waitHealthy_(30000);
