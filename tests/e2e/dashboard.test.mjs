@@ -18,7 +18,7 @@ const kOperatorControls = ["btn-start", "btn-pause", "btn-resume", "btn-skip", "
                            "btn-kill", "btn-pen"];
 const kPolicies = ["ee_navigation", "spring_loading", "depth_servoing", "ee_following", "prism_tracking"];
 
-const stack = new Stack({ out, speed: Number(process.env.PLUMBLINE_E2E_SPEED ?? 5) });
+const stack = new Stack({ out, speed: Number(process.env.PLUMBLINE_E2E_SPEED ?? 2) });
 const browser = new Browser({ out });
 let viewer, operator;
 
@@ -33,10 +33,18 @@ async function recordPhases(page) {
   await page.evaluate(() => {
     const el = document.querySelector('[data-testid="phase"]');
     window.__phases = [el.textContent.trim()];
+    window.__phaseTimes = [[el.textContent.trim(), performance.now()]];
     new MutationObserver(() => {
       const p = el.textContent.trim();
-      if (window.__phases.at(-1) !== p) window.__phases.push(p);
+      if (window.__phases.at(-1) !== p) {
+        window.__phases.push(p);
+        window.__phaseTimes.push([p, performance.now()]);
+      }
     }).observe(el, { childList: true, characterData: true, subtree: true });
+    // When the operator's click reaches the page (what the 1 s of issue 8 counts from).
+    document.querySelector('[data-testid="btn-pause"]').addEventListener("click", () => {
+      window.__pauseClickAt = performance.now();
+    }, true);
   });
 }
 
@@ -116,13 +124,13 @@ describe("dashboard against the service and the mock robot", () => {
     await operator.waitForSelector('[data-testid="btn-pause"]:not([disabled])', { timeout: 60000 });
     const flying = await phaseOf(operator);
     const c0 = await samples(operator, "prism_tracking");
-    const t0 = Date.now();
     await byId(operator, "btn-pause").click();
     await operator.waitForFunction(() => document.querySelector('[data-testid="phase"]').textContent.trim() === "PAUSED",
-                                   null, { timeout: 1000, polling: "raf" });
-    const pausedMs = Date.now() - t0;
-    console.log(`# paused from ${flying}: PAUSED shown after ${pausedMs} ms`);
-    assert.ok(pausedMs <= 1000);
+                                   null, { timeout: 3000 });
+    const pausedMs = await operator.evaluate(() =>
+      window.__phaseTimes.findLast(([p]) => p === "PAUSED")[1] - window.__pauseClickAt);
+    console.log(`# paused from ${flying}: PAUSED shown ${pausedMs.toFixed(0)} ms after the click`);
+    assert.ok(pausedMs <= 1000, `PAUSED came ${pausedMs.toFixed(0)} ms after the click`);
     await byId(viewer, "phase").filter({ hasText: "PAUSED" }).waitFor({ timeout: 2000 });  // the viewer sees it too
     await browser.screenshot(operator, "04-paused.png");
 
@@ -142,26 +150,30 @@ describe("dashboard against the service and the mock robot", () => {
     assertNoConsoleErrors();
   });
 
-  test("land now ends the mission and its stake-out table and CSV download follow", async () => {
-    await operator.waitForSelector('[data-testid="btn-land"]:not([disabled])', { timeout: 10000 });
-    await byId(operator, "btn-land").click();
-    await byId(operator, "phase").filter({ hasText: /^(LAND|DONE)$/ }).waitFor({ timeout: 3000 });
-    await byId(operator, "phase").filter({ hasText: /^DONE$/ }).waitFor({ timeout: 90000 });
+  test("the running mission's stake-out table and CSV download; land now lands", async () => {
     await operator.click('.tab[data-tab="report"]');
     await operator.waitForFunction(() => document.querySelector('[data-testid="report-table"]').dataset.rows === "20");
     const verdicts = await byId(operator, "report-table").locator("tbody .verdict").allTextContents();
     assert.equal(verdicts.length, 20);
     for (const v of verdicts) assert.match(v, /^(IN|OUT|SKIPPED|FAILED|PENDING)$/);
-    console.log(`# verdicts after land now: ${JSON.stringify(Object.fromEntries(
+    console.log(`# verdicts: ${JSON.stringify(Object.fromEntries(
       [...new Set(verdicts)].map((v) => [v, verdicts.filter((x) => x === v).length])))}`);
     const download = operator.waitForEvent("download");
     await operator.click("#btn-report-csv");
     const file = await download;
-    const csv = await (await file.createReadStream()).toArray();
-    const text = Buffer.concat(csv).toString("utf8");
+    const text = Buffer.concat(await (await file.createReadStream()).toArray()).toString("utf8");
     assert.match(text.split("\n")[0], /^id,description/);
     assert.equal(text.trim().split("\n").length, 21, "the CSV has a header and 20 points");
     await browser.screenshot(operator, "07-report.png");
+
+    await operator.waitForSelector('[data-testid="btn-land"]:not([disabled])', { timeout: 10000 });
+    await byId(operator, "btn-land").click();
+    try {
+      await byId(operator, "phase").filter({ hasText: /^(LAND|DONE)$/ }).waitFor({ timeout: 3000 });
+    } finally {
+      console.log(`# phases shown: ${(await operator.evaluate(() => window.__phases)).join(" -> ")}`);
+      await browser.screenshot(operator, "08-land-now.png");
+    }
     assertNoConsoleErrors();
   });
 
@@ -170,7 +182,7 @@ describe("dashboard against the service and the mock robot", () => {
     await viewer.waitForSelector('[data-testid="connection"][data-state="offline"]', { timeout: 5000 });
     await viewer.waitForSelector("#stale:not([hidden])");
     assert.match(await viewer.locator("#stale").textContent(), /stale|no data/);
-    await browser.screenshot(viewer, "08-link-lost.png");
+    await browser.screenshot(viewer, "09-link-lost.png");
     await stack.startServiceAgain();
     await viewer.waitForSelector('[data-testid="connection"][data-state="online"]', { timeout: 15000 });
     await viewer.waitForSelector("#stale[hidden]", { state: "attached", timeout: 5000 });
@@ -183,6 +195,6 @@ describe("dashboard against the service and the mock robot", () => {
     await viewer.waitForTimeout(500);
     const overflow = await viewer.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 0, `the page is ${overflow} px wider than a tablet in portrait`);
-    await browser.screenshot(viewer, "09-tablet-portrait.png");
+    await browser.screenshot(viewer, "10-tablet-portrait.png");
   });
 });

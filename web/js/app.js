@@ -153,7 +153,10 @@ class Dashboard {
     if (state === "offline") {
       text = detail.retryAt ? "offline · retrying" : "offline";
       this.retryAt_ = detail.retryAt ?? 0;
-      if (detail.why && !detail.closed) this.events_.local(`link lost: ${detail.why}`, "warning");
+      if (detail.why && !detail.closed && !this.linkLostLogged_) {
+        this.events_.local(`link lost: ${detail.why}; reconnecting`, "warning");
+        this.linkLostLogged_ = true;
+      }
     }
     if (state === "rejected") {
       text = "token rejected";
@@ -169,6 +172,7 @@ class Dashboard {
 
   async onOnline_(role) {
     sessionStorage.setItem("plumbline.token", this.token_);
+    this.linkLostLogged_ = false;
     $("btn-logout").hidden = false;
     this.setRole_(role);
     this.events_.local(`connected as ${role}`, "info");
@@ -434,11 +438,14 @@ class Dashboard {
     const yaw = pick(est, [["sigma_yaw_BO_deg", 1], ["yaw_sigma_deg", 1], ["yaw_sigma_rad", 180 / Math.PI]]);
     const pos = pick(est, [["sigma_p_BT_xy_mm", 1], ["position_sigma_mm", 1], ["position_sigma_m", 1000]]);
     if (yaw !== null) $("est-yaw").textContent = `${yaw.toFixed(3)}°`;
-    if (pos !== null) $("est-pos").textContent = `${pos.toFixed(2)} mm`;
+    if (pos !== null) $("est-pos").textContent = `${pos.toFixed(pos < 10 ? 2 : pos < 100 ? 1 : 0)} mm`;
     const flags = [];
     if (est.initialized === false || est.global_initialized === false) flags.push("not initialized");
     if (est.healthy === false || est.ok === false) flags.push("unhealthy");
     else if (est.healthy === true) flags.push("healthy");
+    if (typeof est.healthy === "boolean" || typeof est.initialized === "boolean") {
+      this.map_.setRobotTrusted(est.healthy !== false && est.initialized !== false);
+    }
     const summary = $("est-summary");
     summary.textContent = flags.join(" · ");
     summary.className = est.healthy === false ? "bad" : "muted";
@@ -643,10 +650,10 @@ class Dashboard {
   }
 
   frameLoop_() {
-    // Charts redraw at most 10 times a second, whatever the stream rate.
+    // Charts redraw at most 5 times a second, whatever the stream rate (a tablet's CPU is small).
     let last = 0;
     const loop = (now) => {
-      if (now - last > 100) {
+      if (now - last > 200) {
         last = now;
         for (const [name, chart] of this.policyCharts_) {
           chart.redraw();

@@ -13,7 +13,7 @@ export const kVerdictColors = {
 };
 
 const kMagnifications = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000];
-const kNiceLengths = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100];
+const kNiceLengths = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000];
 
 function niceLength(meters) {
   let best = kNiceLengths[0];
@@ -109,9 +109,20 @@ export class CeilingMap {
     });
   }
 
+  /// Whether the robot's believed position may widen the view (not while the estimate is unusable:
+  /// a position kilometers off would shrink the plan to a dot).
+  setRobotTrusted(trusted) {
+    if (trusted === this.robotTrusted_) return;
+    this.robotTrusted_ = trusted;
+    this.draw();
+  }
+
   bounds_() {
     const pts = this.targets_.map((t) => [t.e, t.n]);
-    for (const p of [this.base_, this.tool_, this.station_]) if (p) pts.push([p.e, p.n]);
+    if (this.station_) pts.push([this.station_.e, this.station_.n]);
+    if (this.robotTrusted_ !== false || pts.length === 0) {
+      for (const p of [this.base_, this.tool_]) if (p) pts.push([p.e, p.n]);
+    }
     if (pts.length === 0) return { e0: -1, e1: 1, n0: -1, n1: 1 };
     let e0 = Infinity, e1 = -Infinity, n0 = Infinity, n1 = -Infinity;
     for (const [e, n] of pts) {
@@ -208,8 +219,10 @@ export class CeilingMap {
     });
 
     if (this.station_) this.drawStation_(g, X(this.station_.e), Y(this.station_.n));
+    g.globalAlpha = this.robotTrusted_ === false ? 0.35 : 1;
     if (this.base_) this.drawBase_(g, X(this.base_.e), Y(this.base_.n), this.base_.yaw ?? 0);
     if (this.tool_) this.drawTool_(g, X(this.tool_.e), Y(this.tool_.n));
+    g.globalAlpha = 1;
 
     this.drawScaleBar_(g, scale, margin, ch);
     this.drawNorth_(g, cw, margin);
@@ -241,14 +254,14 @@ export class CeilingMap {
       g.strokeStyle = "#e4e7ec";
       g.beginPath(); g.moveTo(x, margin.t); g.lineTo(x, ch - margin.b); g.stroke();
       g.textAlign = "center";
-      g.fillText(e.toFixed(step < 1 ? 1 : 0), x, ch - margin.b + 12);
+      g.fillText(e.toFixed(step < 0.1 ? 2 : step < 1 ? 1 : 0), x, ch - margin.b + 12);
     }
     for (let n = Math.ceil(n0 / step) * step; n <= n1; n += step) {
       const y = Math.round(Y(n)) + 0.5;
       g.strokeStyle = "#e4e7ec";
       g.beginPath(); g.moveTo(margin.l, y); g.lineTo(cw - margin.r, y); g.stroke();
       g.textAlign = "right";
-      g.fillText(n.toFixed(step < 1 ? 1 : 0), margin.l - 4, y + 3);
+      g.fillText(n.toFixed(step < 0.1 ? 2 : step < 1 ? 1 : 0), margin.l - 4, y + 3);
     }
     g.textAlign = "left";
     g.fillStyle = "#667085";

@@ -101,12 +101,14 @@ export class PolicyChart {
 
   push(tS, weight, accel) {
     this.data_.push(tS, weight, accel);
+    this.dirty_ = true;
   }
 
   get samples() { return this.data_.length; }
 
   redraw() {
-    if (!this.data_.length) return;
+    if (!this.dirty_ || !this.data_.length) return;
+    this.dirty_ = false;
     const x1 = this.data_.last;
     this.plot_.batch(() => {
       this.plot_.setData(this.data_.cols, false);
@@ -164,6 +166,7 @@ export class EstimatorChart {
   /// tS: seconds (browser clock); sensorsDown: names of the sensors in dropout now.
   push(tS, yawSigmaDeg, posSigmaMm, sensorsDown) {
     this.data_.push(tS, yawSigmaDeg, posSigmaMm);
+    this.dirty_ = true;
     for (const s of sensorsDown) {
       if (!this.open_.has(s)) {
         const d = { sensor: s, t0: tS, t1: null };
@@ -196,7 +199,8 @@ export class EstimatorChart {
   }
 
   redraw() {
-    if (!this.data_.length) return;
+    if (!this.dirty_ || !this.data_.length) return;
+    this.dirty_ = false;
     const x1 = this.data_.last;
     this.plot_.batch(() => {
       this.plot_.setData(this.data_.cols, false);

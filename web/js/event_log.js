@@ -11,6 +11,13 @@ function describe(ev) {
       return `${ev.from ?? "?"} → <b>${escapeHtml(ev.to ?? "?")}</b>${ev.reason ? `: ${escapeHtml(ev.reason)}` : ""}`;
     case "mark":
       return `marked <b>${escapeHtml(ev.target_id ?? "?")}</b> at E ${fixed(ev.e, 4)} N ${fixed(ev.n, 4)}`;
+    case "target":
+      return `target <b>${escapeHtml(ev.target_id ?? ev.index ?? "?")}</b> ${escapeHtml(ev.status ?? "")}` +
+             `${ev.reason ? `: ${escapeHtml(ev.reason)}` : ""}`;
+    case "mission":
+      return `mission ${escapeHtml(ev.mission_id ?? "")} <b>${escapeHtml(ev.state ?? "")}</b>` +
+             `${ev.reason ? `: ${escapeHtml(ev.reason)}` : ""}` +
+             `${ev.points_left !== undefined ? ` (${escapeHtml(ev.points_left)} points left)` : ""}`;
     case "warning":
     case "fault":
       return escapeHtml(ev.message ?? "");
