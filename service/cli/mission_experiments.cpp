@@ -157,7 +157,11 @@ struct YawRecorder {
   void operator()(const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
     const double e = std::abs(std::remainder(yaw_of(r.state.X_BO.rotation()) - yaw_of(robot.X_BO().rotation()),
                                              2.0 * M_PI)) * 180.0 / M_PI;
-    if (e >= 0.2 || !r.state.initialized) last_above = r.t_ns;
+    // Judged until the robot heads home (RETURN, LAND): the yaw that matters is the one the marks see.
+    const missions::Phase phase = r.sequencer.phase;
+    const bool marking_part = phase != missions::Phase::kReturn && phase != missions::Phase::kLand &&
+                              phase != missions::Phase::kDone;
+    if (marking_part && (e >= 0.2 || !r.state.initialized)) last_above = r.t_ns;
     if (r.t_ns % (500 * kNsPerMillisecond) == 0) curve_deg.push_back(e);
     end = r.t_ns;
   }

@@ -13,7 +13,8 @@
 //                        in the 2 s after the prism returns, and the drift rates of yaw and position while
 //                        the VIO is lost. Paper: no jump; 1.2 deg/s and 0.004 m/s.
 //   yaw-init (E6)        a single-point flight per seed with a good (2 deg) and a bad (20 deg) initial yaw
-//                        guess: the time until the global yaw error stays under 0.2 deg.
+//                        guess: the time until the global yaw error stays under 0.2 deg, judged until the
+//                        robot heads home (the part of the flight the marks see).
 //
 // Configurations: `paper` is the paper's method as published (one node per IMU sample, guessed initial
 // yaw, no uncertainty gate); `default` is ours (keyframe smoother, closed-form alignment, gated marks).

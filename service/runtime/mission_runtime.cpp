@@ -102,7 +102,18 @@ const CycleRecord& MissionRuntime::cycle() {
   in.robot_link_ok = robot_link_ok_;
   in.operator_link_ok = operator_link_ok_;
   const Eigen::Vector3d v_B = est.X_BO.rotation() * est.v_OI_O;
-  in.landed = (in.p_BI.z() - home_.z()) < params_.landed_height && v_B.norm() < params_.landed_speed;
+  // Landed: at home height and still; or, while landing, still for ground_contact_time near the ground
+  // (the estimate's height can be off by a few cm after a flight: the legs then touch down above the
+  // believed home height and the base stops there, as a flight controller's land detector sees it).
+  const bool still = v_B.norm() < params_.landed_speed;
+  const bool near_ground = (in.p_BI.z() - home_.z()) < params_.ground_contact_height;
+  if (phase_before == missions::Phase::kLand && still && near_ground) {
+    if (still_since_ < 0) still_since_ = t;
+  } else {
+    still_since_ = -1;
+  }
+  in.landed = ((in.p_BI.z() - home_.z()) < params_.landed_height && still) ||
+              (still_since_ >= 0 && t - still_since_ >= params_.ground_contact_time);
 
   const missions::SequencerOutputs out = sequencer_.step(in);
   if (out.phase != last_phase_) {

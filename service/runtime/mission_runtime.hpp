@@ -41,6 +41,9 @@ struct RuntimeParams {
   /// Landed: base within this height of home and slower than landed_speed.
   double landed_height = 0.03;
   double landed_speed = 0.05;
+  /// Or, while landing, slower than landed_speed for ground_contact_time within this height of home [m].
+  double ground_contact_height = 0.30;
+  TimeNs ground_contact_time = 2 * kNsPerSecond;
 };
 
 /// What one cycle decided and saw, for telemetry and status.
@@ -104,6 +107,7 @@ class MissionRuntime {
   Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_BT_filtered_ = Eigen::Vector3d::Zero();
   TimeNs filter_t_ = -1;
+  TimeNs still_since_ = -1;
   missions::Phase last_phase_ = missions::Phase::kIdle;
 };
 
