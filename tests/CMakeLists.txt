@@ -8,7 +8,7 @@ add_subdirectory(support)
 
 # The tests mirror the source tree; folders of later issues join as they land.
 foreach(dir core/geometry core/estimation core/rmp core/control config missions drivers service cli integration e2e
-            fuzz)
+            fuzz load)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -5,3 +5,10 @@ plumbline_module(NAME service_app
   SOURCES runtime_config.cpp stream_messages.cpp control_loop.cpp
   PUBLIC_DEPS plumbline::service_api plumbline::service_runtime plumbline::service_store
   PRIVATE_DEPS plumbline::plumbline_config spdlog::spdlog Threads::Threads)
+
+# The process needs the estimator as the runtime's state source (service/runtime/estimator_state_source.hpp).
+if(EXISTS ${CMAKE_SOURCE_DIR}/service/runtime/estimator_state_source.hpp)
+add_executable(plumbline-service main.cpp service_app.cpp)
+target_link_libraries(plumbline-service PRIVATE plumbline::service_app plumbline::drivers_dds plumbline::plumbline_config
+                                                CLI11::CLI11 spdlog::spdlog plumbline_warnings plumbline_sanitizers)
+endif()

@@ -261,62 +261,65 @@ void ControlLoop::publisher_main() {
       urgent_ = false;
       stopping = publisher_stop_;
     }
-    write_out(items);
-    items.clear();
+    // The status first (a PAUSED must not wait for a disk sync), then the writes and their events.
     const auto now = Clock::now();
     if (urgent || now >= next_publish) {
       publish_streams();
       if (now >= next_publish) next_publish = std::max(next_publish + period, now);
     }
+    write_out(items);
+    items.clear();
     if (stopping) {
       std::lock_guard lock(outbox_mutex_);
       if (outbox_.empty()) break;
     }
   }
   publish_streams();  // the last word: what the control loop ended with
-  for (auto& f : pending_writes_) f.wait();
 }
 
 void ControlLoop::write_out(std::vector<OutboxItem>& items) {
+  // First every write of the batch into the store's queue (committed together, one sync), then wait for
+  // the commit, then the events: an event a client has seen is on disk (a mark reported is never lost).
+  std::vector<nlohmann::json> events;
   for (OutboxItem& item : items) {
     if (auto* t = std::get_if<TransitionItem>(&item)) {
       const missions::Transition& tr = t->transition;
       last_reason_ = tr.reason;
       pending_writes_.push_back(store_.add_transition(t->mission_id, tr));
       pending_writes_.push_back(store_.set_mission_state(t->mission_id, live_state(tr.to), std::string(missions::phase_name(tr.to))));
-      hub_.publish_event(phase_event(t->mission_id, tr));
+      events.push_back(phase_event(t->mission_id, tr));
       if (tr.to == Phase::kFailsafe) {
         nlohmann::json fault = {{"kind", "fault"}, {"mission_id", t->mission_id}, {"t", tr.t_ns}, {"message", tr.reason}};
         (void)store_.add_event(t->mission_id, tr.t_ns, "fault", fault.dump());
-        hub_.publish_event(std::move(fault));
+        events.push_back(std::move(fault));
       }
     } else if (auto* m = std::get_if<MarkItem>(&item)) {
       pending_writes_.push_back(store_.add_mark(m->mission_id, m->mark));
-      hub_.publish_event(mark_event(m->mission_id, m->mark));
+      events.push_back(mark_event(m->mission_id, m->mark));
     } else if (auto* s = std::get_if<TargetItem>(&item)) {
       pending_writes_.push_back(store_.set_target_status(s->mission_id, s->status));
-      hub_.publish_event(target_event(s->mission_id, s->status));
+      events.push_back(target_event(s->mission_id, s->status));
     } else {
       const auto& e = std::get<EndItem>(item);
       pending_writes_.push_back(store_.set_mission_state(e.mission_id, e.state, std::string(missions::phase_name(e.phase))));
       nlohmann::json event = {{"kind", "mission"}, {"mission_id", e.mission_id},
                               {"state", mission_state_name(e.state)}, {"reason", last_reason_}};
       (void)store_.add_event(e.mission_id, 0, "mission", event.dump());
-      hub_.publish_event(std::move(event));
+      events.push_back(std::move(event));
       spdlog::info("mission {} ended: {} ({})", e.mission_id, mission_state_name(e.state), last_reason_);
     }
   }
-  // Writes that have committed: report a failure (the data is not on disk; the operator must know).
-  std::erase_if(pending_writes_, [&](std::future<void>& f) {
-    if (f.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+  for (std::future<void>& f : pending_writes_) {
     try {
       f.get();
     } catch (const std::exception& e) {
+      // Not on disk: the operator must know.
       spdlog::error("store write failed: {}", e.what());
-      hub_.publish_event({{"kind", "fault"}, {"message", std::string("store write failed: ") + e.what()}});
+      events.push_back({{"kind", "fault"}, {"message", std::string("store write failed: ") + e.what()}});
     }
-    return true;
-  });
+  }
+  pending_writes_.clear();
+  for (nlohmann::json& e : events) hub_.publish_event(std::move(e));
 }
 
 void ControlLoop::publish_streams() {

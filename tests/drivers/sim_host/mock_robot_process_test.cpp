@@ -51,7 +51,7 @@ TEST(MockRobotProcess, ServesTheImuAtTheRequestedSpeedAndStopsOnSigterm) {
   const TimeNs t0 = link.now();
   const auto w0 = Clock::now();
   TimeNs last = t0;
-  std::size_t count = 0;
+  std::size_t count = 0, vio = 0, prism = 0, tool = 0, depth = 0, pen = 0, wheels = 0;
   bool ordered = true;
   while (Clock::now() - w0 < std::chrono::seconds(2)) {
     link.step();
@@ -61,6 +61,12 @@ TEST(MockRobotProcess, ServesTheImuAtTheRequestedSpeedAndStopsOnSigterm) {
       last = s.t_ns;
       ++count;
     }
+    vio += batch.vio.size();
+    prism += batch.prism.size();
+    tool += batch.tool.size();
+    depth += batch.depth.size();
+    pen += batch.pen.size();
+    wheels += batch.wheels.size();
     link.apply(PenCommand{link.now(), false});
   }
   const double wall = std::chrono::duration<double>(Clock::now() - w0).count();
@@ -68,6 +74,15 @@ TEST(MockRobotProcess, ServesTheImuAtTheRequestedSpeedAndStopsOnSigterm) {
   EXPECT_TRUE(ordered);
   EXPECT_NEAR(sim / wall, speed, 0.25 * speed) << "sensor time " << sim << " s in " << wall << " s";
   EXPECT_GT(static_cast<double>(count), 0.9 * 200.0 * sim) << "IMU samples lost on loopback";
+  // Every stream of the robot arrives at its rate in the default scenario (the robot is on the ground:
+  // the tool camera sees the board, the depth sensor the ceiling; whether the total station sees the
+  // prism there depends on the start yaw, so only that it is not more than its rate).
+  EXPECT_GT(static_cast<double>(vio), 0.5 * 30.0 * sim) << "VIO";
+  EXPECT_LE(static_cast<double>(prism), 1.5 * 15.0 * sim) << "prism";
+  EXPECT_GT(static_cast<double>(tool), 0.5 * 60.0 * sim) << "tool pose";
+  EXPECT_GT(static_cast<double>(depth), 0.5 * 30.0 * sim) << "depth";
+  EXPECT_GT(static_cast<double>(pen), 0.5 * 20.0 * sim) << "pen state";
+  EXPECT_GT(static_cast<double>(wheels), 0.5 * 50.0 * sim) << "wheel state";
   EXPECT_TRUE(link.robot_alive());
 
   robot.signal(SIGTERM);

@@ -1,0 +1,90 @@
+#include "service/app/service_app.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "config/estimator_config.hpp"
+#include "config/json_fields.hpp"
+#include "config/policies_config.hpp"
+#include "config/robot_config.hpp"
+#include "drivers/dds/dds_robot_link.hpp"
+#include "service/api/server.hpp"
+#include "service/api/service_config.hpp"
+#include "service/app/control_loop.hpp"
+#include "service/app/runtime_config.hpp"
+#include "service/runtime/estimator_state_source.hpp"
+#include "service/store/store.hpp"
+
+namespace plumbline::service {
+
+int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
+  const nlohmann::json json = config::JsonFields::parse_file(options.config_file);
+  ServiceConfig config = service_config_from_json(json, options.config_file);
+  RuntimeConfig runtime_config = runtime_config_from_json(json, options.config_file);
+  if (options.port) config.listen.port = *options.port;
+  if (options.data_dir) config.data_dir = *options.data_dir;
+  if (options.domain) runtime_config.robot_link.domain_id = *options.domain;
+
+  ControlLoopParams params;
+  params.runtime.extrinsics = config::load_robot_extrinsics(runtime_config.robot_file);
+  params.runtime.navigation = config::load_navigation_params(runtime_config.policies_file);
+  params.runtime.p_B_station = runtime_config.p_B_station;
+  params.publish_rate_hz = runtime_config.publish_rate_hz;
+  const estimation::EstimatorParams estimator_params = config::load_estimator_params(runtime_config.estimator_file);
+
+  std::unique_ptr<Store> store = Store::open(config.data_dir);
+  for (const MissionRecord& m : store->missions()) {
+    if (m.state == MissionState::kInterrupted) {
+      spdlog::warn("mission {} was interrupted in {}: resumable (mission.resume)", m.id, m.phase);
+    }
+  }
+
+  drivers::dds::DdsLinkParams link_params;
+  link_params.domain_id = static_cast<dds_domainid_t>(runtime_config.robot_link.domain_id);
+  link_params.config_file = runtime_config.robot_link.dds_config;
+  link_params.link_timeout = runtime_config.robot_link.link_timeout;
+  link_params.step_timeout = runtime_config.robot_link.step_timeout;
+  drivers::dds::DdsRobotLink link(link_params);
+
+  runtime::EstimatorStateSource state(estimator_params, params.runtime.extrinsics);
+  StreamHub hub;
+  ControlLoop loop(params, link, [&link] { return link.robot_alive(); }, state, *store, hub);
+  Server server(config, *store, hub, &loop);
+  server.start();
+  loop.start();
+  std::printf("plumbline-service ready: http://%s:%u/ (robot on DDS domain %d, data in %s)\n",
+              config.listen.address.c_str(), server.port(), runtime_config.robot_link.domain_id,
+              config.data_dir.c_str());
+  std::fflush(stdout);
+
+  bool robot_seen = false;
+  while (!stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const bool alive = loop.snapshot().robot_link;
+    if (alive != robot_seen) {
+      if (alive) {
+        spdlog::info("robot connected on DDS domain {}", runtime_config.robot_link.domain_id);
+      } else {
+        spdlog::warn("robot link lost");
+      }
+      robot_seen = alive;
+    }
+  }
+
+  spdlog::info("stopping: {}", loop.bring_to_rest(runtime_config.on_stop == StopAction::kLand,
+                                                  runtime_config.land_timeout));
+  server.stop();
+  loop.stop();
+  const LoopSummary s = loop.loop_summary();
+  spdlog::info("control loop: {} cycles, period p50 {:.3f} ms, jitter p99 {:.3f} ms, cycle p99 {:.3f} ms", s.cycles,
+               s.period_p50_ms, s.jitter_p99_ms, s.cycle_p99_ms);
+  store.reset();
+  spdlog::info("stopped; database closed");
+  return 0;
+}
+
+}  // namespace plumbline::service

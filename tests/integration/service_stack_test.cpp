@@ -1,0 +1,193 @@
+// The service stack as separate processes over DDS on loopback (issue 7): the mission requests reach the
+// control loop and come back as phases, target statuses and a stake-out report; a graceful stop and a
+// kill -9 in the middle of a mission both leave it resumable, and resuming never visits a finished point
+// again nor marks one twice.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "tests/integration/service_stack.hpp"
+
+namespace plumbline::integration {
+namespace {
+
+// The service runs the estimator on its control thread; on a loaded 2-core machine it keeps its 200 Hz
+// at about twice real time, so the robot runs at 2x (PLUMBLINE_TEST_SPEED overrides).
+double speed() {
+  const char* s = std::getenv("PLUMBLINE_TEST_SPEED");
+  return s ? std::atof(s) : 2.0;
+}
+
+// PNEZD: id, northing (y), easting (x), elevation, description; near the home (2, 2) of the default scenario.
+const char* kPlanCsv =
+    "P1,2.200,2.400,3.000,first\n"
+    "P2,2.200,2.600,3.000,second\n";
+
+const auto kMinute = std::chrono::seconds(60);
+
+std::int64_t upload(unsigned short port) {
+  const auto r = service::testing::http_request(port, "POST", "/api/v1/plans?format=csv&name=two", kPlanCsv,
+                                                {{"Authorization", std::string("Bearer ") + kSurveyorToken}});
+  EXPECT_EQ(r.status, 201) << r.body;
+  return r.json().value("plan_id", std::int64_t{0});
+}
+
+std::unique_ptr<ScriptedClient> operator_client(unsigned short port) {
+  auto op = std::make_unique<ScriptedClient>(port, kOperatorToken);
+  EXPECT_EQ(op->request({{"op", "subscribe"}, {"streams", {"status", "events"}}, {"rate_hz", 50}})["ok"], true);
+  return op;
+}
+
+bool status_where(const nlohmann::json& m, const std::function<bool(const nlohmann::json&)>& pred) {
+  return m.value("op", "") == "status" && pred(m);
+}
+
+std::map<std::string, std::string> statuses_of(unsigned short port, std::int64_t mission_id) {
+  const auto r = service::testing::http_request(port, "GET", "/api/v1/missions/" + std::to_string(mission_id), "",
+                                                {{"Authorization", std::string("Bearer ") + kSurveyorToken}});
+  const nlohmann::json mission = r.json();
+  std::map<std::string, std::string> out;
+  for (const auto& t : mission["targets"]) out[t["id"]] = t["status"];
+  return out;
+}
+
+TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMissionResumable) {
+  ServiceStack stack(speed());
+  stack.start_robot();
+  const unsigned short port = stack.start_service();
+  ASSERT_NE(port, 0);
+  const std::int64_t plan_id = upload(port);
+  auto op = operator_client(port);
+  std::int64_t mission_id = 0;
+  try {
+    op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+    const auto started = op->request({{"op", "mission.start"}, {"plan_id", plan_id}});
+    ASSERT_EQ(started["ok"], true) << started.dump();
+    mission_id = started["mission_id"];
+    EXPECT_EQ(op->request({{"op", "mission.start"}, {"plan_id", plan_id}})["error"]["code"], "invalid_state");
+
+    op->wait_for([](const auto& m) { return is_phase(m, "TRANSIT"); }, kMinute);
+    ASSERT_EQ(op->request({{"op", "mission.pause"}})["ok"], true);
+    op->wait_for([](const auto& m) { return is_phase(m, "PAUSED"); }, std::chrono::seconds(2));
+    ASSERT_EQ(op->request({{"op", "mission.resume"}})["ok"], true);
+    op->wait_for([](const auto& m) { return is_phase(m, "TRANSIT"); }, std::chrono::seconds(5));
+    const auto skipped = op->request({{"op", "mission.skip"}});
+    ASSERT_EQ(skipped["ok"], true) << skipped.dump();
+    op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["target"].is_object() && s["target"]["id"] == "P2"; }); }, std::chrono::seconds(10));
+    EXPECT_EQ(op->request({{"op", "policy.set"}, {"policy", "prism_tracking"}, {"enabled", true}})["ok"], true);
+  } catch (const std::exception& e) {
+    FAIL() << e.what() << "\n" << stack.logs();
+  }
+
+  // SIGTERM in flight: the service pauses the mission, closes the sessions, flushes and exits 0.
+  EXPECT_EQ(stack.stop_service(), 0) << stack.logs();
+  EXPECT_NE(stack.service().log().find("mission paused"), std::string::npos) << stack.service().log();
+
+  // Started again: the mission is interrupted, P1 stays skipped, P2 is still to do.
+  const unsigned short port2 = stack.start_service();
+  ASSERT_NE(port2, 0);
+  const auto missions = service::testing::http_request(port2, "GET", "/api/v1/missions", "", {{"Authorization", std::string("Bearer ") + kSurveyorToken}}).json();
+  ASSERT_EQ(missions["missions"].size(), 1u);
+  EXPECT_EQ(missions["missions"][0]["state"], "interrupted");
+  EXPECT_EQ(missions["missions"][0]["resumable"], true);
+  auto statuses = statuses_of(port2, mission_id);
+  EXPECT_EQ(statuses["P1"], "SKIPPED");
+  EXPECT_NE(statuses["P2"], "SKIPPED");
+
+  auto op2 = operator_client(port2);
+  try {
+    // A new service's estimator aligns again on the ground before the resumed flight.
+    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+    const auto resumed = op2->request({{"op", "mission.resume"}, {"mission_id", mission_id}});
+    ASSERT_EQ(resumed["ok"], true) << resumed.dump() << stack.logs();
+    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["target"].is_object() && s["target"]["id"] == "P2"; }); }, kMinute);
+    ASSERT_EQ(op2->request({{"op", "mission.abort"}})["ok"], true);
+    op2->wait_for([](const auto& m) { return m.value("op", "") == "event" && m.value("kind", "") == "mission" && m.value("state", "") != "resumed"; }, kMinute);
+  } catch (const std::exception& e) {
+    FAIL() << e.what() << "\n" << stack.logs();
+  }
+  EXPECT_EQ(op2->events().back()["state"], "aborted") << op2->events().back().dump();
+  statuses = statuses_of(port2, mission_id);
+  EXPECT_EQ(statuses["P1"], "SKIPPED") << "a finished point is never visited again";
+
+  const auto report = service::testing::http_request(port2, "GET", "/api/v1/missions/" + std::to_string(mission_id) + "/report.csv", "", {{"Authorization", std::string("Bearer ") + kSurveyorToken}});
+  ASSERT_EQ(report.status, 200);
+  EXPECT_NE(report.body.find("P1,first,"), std::string::npos) << report.body;
+  EXPECT_NE(report.body.find("SKIPPED"), std::string::npos) << report.body;
+
+  EXPECT_EQ(stack.stop_service(), 0) << stack.logs();
+  EXPECT_EQ(stack.stop_robot(), 0) << stack.logs();
+}
+
+TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
+  ServiceStack stack(speed());
+  stack.start_robot();
+  const unsigned short port = stack.start_service();
+  ASSERT_NE(port, 0);
+  const std::int64_t plan_id = upload(port);
+  std::int64_t mission_id = 0;
+  {
+    auto op = operator_client(port);
+    try {
+      op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+      const auto started = op->request({{"op", "mission.start"}, {"plan_id", plan_id}});
+      ASSERT_EQ(started["ok"], true) << started.dump();
+      mission_id = started["mission_id"];
+      // Kill it once the first point is done with (marked or failed): the robot is between points.
+      op->wait_for([](const auto& m) {
+        return m.value("op", "") == "event" && m.value("kind", "") == "target" && m["target_id"] == "P1" &&
+               m["status"] != "ACTIVE";
+      }, std::chrono::seconds(90));
+    } catch (const std::exception& e) {
+      FAIL() << e.what() << "\n" << stack.logs();
+    }
+  }
+  stack.kill_service();
+  const std::size_t true_marks_at_kill = stack.true_marks().size();
+
+  const unsigned short port2 = stack.start_service();
+  ASSERT_NE(port2, 0);
+  auto statuses = statuses_of(port2, mission_id);
+  const std::string p1 = statuses["P1"];
+  EXPECT_TRUE(p1 == "MARKED" || p1 == "FAILED") << p1;
+  const auto mission = service::testing::http_request(port2, "GET", "/api/v1/missions/" + std::to_string(mission_id), "", {{"Authorization", std::string("Bearer ") + kSurveyorToken}}).json();
+  EXPECT_EQ(mission["state"], "interrupted");
+  EXPECT_EQ(mission["marks"].size(), true_marks_at_kill) << "every mark the pen made is on disk";
+
+  auto op2 = operator_client(port2);
+  try {
+    // The robot landed on its own failsafe; the estimator aligns again before the resumed flight.
+    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+    const auto resumed = op2->request({{"op", "mission.resume"}});
+    ASSERT_EQ(resumed["ok"], true) << resumed.dump();
+    // Until the resumed flight takes up P2 (then abort it) or ends by itself.
+    op2->wait_for([](const auto& m) {
+      return m.value("op", "") == "event" &&
+             ((m.value("kind", "") == "target" && m["target_id"] == "P2" && m["status"] == "ACTIVE") ||
+              (m.value("kind", "") == "mission" && m.value("state", "") != "resumed"));
+    }, kMinute);
+    const auto abort = op2->request({{"op", "mission.abort"}});
+    EXPECT_TRUE(abort["ok"] == true || abort["error"]["code"] == "invalid_state") << abort.dump();
+    if (abort["ok"] == true) {
+      op2->wait_for([](const auto& m) { return m.value("op", "") == "event" && m.value("kind", "") == "mission" && m.value("state", "") != "resumed"; }, kMinute);
+    }
+  } catch (const std::exception& e) {
+    FAIL() << e.what() << "\n" << stack.logs();
+  }
+  for (const auto& e : op2->events()) {
+    EXPECT_FALSE(e.value("kind", "") == "target" && e["target_id"] == "P1") << "the resumed flight visited P1: " << e.dump();
+  }
+  statuses = statuses_of(port2, mission_id);
+  EXPECT_EQ(statuses["P1"], p1) << "P1 was not visited again";
+  const auto after = service::testing::http_request(port2, "GET", "/api/v1/missions/" + std::to_string(mission_id), "", {{"Authorization", std::string("Bearer ") + kSurveyorToken}}).json();
+  std::size_t p1_marks = 0;
+  for (const auto& m : after["marks"]) p1_marks += m["target_id"] == "P1";
+  EXPECT_EQ(p1_marks, p1 == "MARKED" ? 1u : 0u) << "P1 marked once at most";
+  EXPECT_EQ(after["marks"].size(), stack.true_marks().size()) << "stored marks and the pen's marks agree";
+
+  EXPECT_EQ(stack.stop_service(), 0) << stack.logs();
+  EXPECT_EQ(stack.stop_robot(), 0) << stack.logs();
+}
+
+}  // namespace
+}  // namespace plumbline::integration
