@@ -31,6 +31,10 @@ struct Server::Impl {
         if (ec == net::error::operation_aborted || !acceptor.is_open()) return;
         spdlog::warn("accept: {}", ec.message());
       } else {
+        // Small messages (a command's reply, a PAUSED status) go out at once: Nagle's algorithm would
+        // hold them for the peer's delayed ACK, 40 ms on Linux.
+        boost::system::error_code option_ec;
+        socket.set_option(tcp::no_delay(true), option_ec);
         start_http_session(std::move(socket), state);
       }
       do_accept();

@@ -112,6 +112,7 @@ struct WsClient::Impl {
 WsClient::WsClient(unsigned short port, std::optional<std::string> origin) : impl_(std::make_unique<Impl>()) {
   auto& lowest = beast::get_lowest_layer(impl_->ws);
   lowest.connect(local(port));
+  lowest.socket().set_option(tcp::no_delay(true));
   impl_->ws.set_option(websocket::stream_base::decorator([origin](websocket::request_type& req) {
     if (origin) req.set(http::field::origin, *origin);
   }));
