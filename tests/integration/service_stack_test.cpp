@@ -101,12 +101,13 @@ TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMiss
     const auto resumed = op2->request({{"op", "mission.resume"}, {"mission_id", mission_id}});
     ASSERT_EQ(resumed["ok"], true) << resumed.dump() << stack.logs();
     op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["target"].is_object() && s["target"]["id"] == "P2"; }); }, kMinute);
-    ASSERT_EQ(op2->request({{"op", "mission.abort"}})["ok"], true);
+    // End the flight at once (abort's return and landing belong to the sequencer's tests).
+    ASSERT_EQ(op2->request({{"op", "mission.kill"}, {"confirm", true}})["ok"], true);
     op2->wait_for([](const auto& m) { return m.value("op", "") == "event" && m.value("kind", "") == "mission" && m.value("state", "") != "resumed"; }, kMinute);
   } catch (const std::exception& e) {
     FAIL() << e.what() << "\n" << stack.logs();
   }
-  EXPECT_EQ(op2->events().back()["state"], "aborted") << op2->events().back().dump();
+  EXPECT_EQ(op2->events().back()["state"], "killed") << op2->events().back().dump();
   statuses = statuses_of(port2, mission_id);
   EXPECT_EQ(statuses["P1"], "SKIPPED") << "a finished point is never visited again";
 
@@ -166,7 +167,7 @@ TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
              ((m.value("kind", "") == "target" && m["target_id"] == "P2" && m["status"] == "ACTIVE") ||
               (m.value("kind", "") == "mission" && m.value("state", "") != "resumed"));
     }, kMinute);
-    const auto abort = op2->request({{"op", "mission.abort"}});
+    const auto abort = op2->request({{"op", "mission.kill"}, {"confirm", true}});
     EXPECT_TRUE(abort["ok"] == true || abort["error"]["code"] == "invalid_state") << abort.dump();
     if (abort["ok"] == true) {
       op2->wait_for([](const auto& m) { return m.value("op", "") == "event" && m.value("kind", "") == "mission" && m.value("state", "") != "resumed"; }, kMinute);

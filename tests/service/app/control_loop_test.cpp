@@ -137,14 +137,16 @@ class ControlLoopTest : public ::testing::Test {
 };
 
 TEST_F(ControlLoopTest, AMissionIsPersistedAndStreamedAsItFlies) {
+  robot_->pace(40.0);
   const std::int64_t plan_id = add_plan(kTwoPoints);
   const MissionStartResult started = loop_->start(plan_id, plan_of(kTwoPoints));
   ASSERT_TRUE(started.result.ok) << started.result.message;
   EXPECT_EQ(loop_->start(plan_id, plan_of(kTwoPoints)).result.code, "invalid_state") << "one mission at a time";
 
-  ASSERT_TRUE(wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(40)))
-      << "phase " << missions::phase_name(loop_->snapshot().phase);
+  const bool ended = wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(40));
   loop_->stop();
+  ASSERT_TRUE(ended) << "phase " << missions::phase_name(loop_->snapshot().phase) << ", last transition: "
+                     << (store_->transitions(started.mission_id).empty() ? "" : store_->transitions(started.mission_id).back().reason);
 
   const auto mission = store_->mission(started.mission_id);
   ASSERT_TRUE(mission);
@@ -205,10 +207,20 @@ TEST_F(ControlLoopTest, PauseAndResumeAreAnsweredByTheSequencerAndPersisted) {
   ASSERT_TRUE(wait_for([&] { return store_->mission(started.mission_id)->state == MissionState::kRunning; },
                        std::chrono::seconds(5)));
   EXPECT_TRUE(loop_->set_policy(missions::PolicyId::kPrismTracking, false).ok);
-  ASSERT_TRUE(loop_->command(OperatorCommand::kAbort, {}).ok);
-  ASSERT_TRUE(wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(40)));
+  // Ends the flight at once (mission.abort's return and landing belong to the sequencer's own tests).
+  CommandOptions confirmed;
+  confirmed.confirm = true;
+  ASSERT_TRUE(loop_->command(OperatorCommand::kKill, confirmed).ok);
+  const bool ended = wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(40));
   loop_->stop();
-  EXPECT_EQ(store_->mission(started.mission_id)->state, MissionState::kAborted);
+  if (!ended) {
+    for (const auto& t : store_->transitions(started.mission_id)) {
+      std::printf("%9.3f %s -> %s: %s\n", to_seconds(t.t_ns), std::string(missions::phase_name(t.from)).c_str(),
+                  std::string(missions::phase_name(t.to)).c_str(), t.reason.c_str());
+    }
+  }
+  ASSERT_TRUE(ended);
+  EXPECT_EQ(store_->mission(started.mission_id)->state, MissionState::kKilled);
   EXPECT_FALSE(store_->mission(started.mission_id)->resumable());
 }
 
@@ -252,7 +264,9 @@ TEST_F(ControlLoopTest, AnInterruptedMissionResumesWithoutVisitingAFinishedPoint
         return s.target_index == std::optional<std::size_t>(1) && s.phase == Phase::kTransit;
       },
       std::chrono::seconds(30));
-  ASSERT_TRUE(loop_->command(OperatorCommand::kAbort, {}).ok || !loop_->mission_active());
+  CommandOptions confirmed;
+  confirmed.confirm = true;
+  ASSERT_TRUE(loop_->command(OperatorCommand::kKill, confirmed).ok || !loop_->mission_active());
   const bool ended = wait_for([&] { return !loop_->mission_active(); }, std::chrono::seconds(30));
   loop_->stop();
   for (const auto& t : store_->transitions(started.mission_id)) {
@@ -271,7 +285,7 @@ TEST_F(ControlLoopTest, AnInterruptedMissionResumesWithoutVisitingAFinishedPoint
   std::size_t starts = 0;
   for (const auto& t : store_->transitions(started.mission_id)) starts += t.to == Phase::kPreflight;
   EXPECT_EQ(starts, 2u);
-  // Aborted: nothing to resume.
+  // Killed: nothing to resume.
   EXPECT_FALSE(store_->mission(started.mission_id)->resumable());
 }
 
