@@ -13,11 +13,8 @@ Eigen::Vector3d clip_norm(const Eigen::Vector3d& v, double limit) {
   return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
 }
 
-// The rotation about O's z with the heading of R (x axis projected on O's horizontal plane).
-Eigen::Matrix3d heading_only(const Eigen::Matrix3d& R) {
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
-  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
+// The rotation about O's z with the heading of R.
+Eigen::Matrix3d heading_only(const Eigen::Matrix3d& R) { return geometry::rotation_z(geometry::yaw_of(R)); }
 
 // The acceleration that brings velocity v to rest in one step, within the limit.
 Eigen::Vector3d braking(const Eigen::Vector3d& v, double dt, double limit) { return clip_norm(-v / dt, limit); }

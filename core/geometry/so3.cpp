@@ -113,6 +113,10 @@ Matrix3 box_plus(const Matrix3& R, const Vector3& d) { return R * exp_so3(d); }
 
 Vector3 box_minus(const Matrix3& R1, const Matrix3& R0) { return log_so3(R0.transpose() * R1); }
 
+double yaw_of(const Matrix3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+Matrix3 rotation_z(double yaw) { return Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix(); }
+
 Matrix3 normalize_rotation(const Matrix3& M) {
   const Eigen::JacobiSVD<Matrix3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Matrix3 D = Matrix3::Identity();

@@ -69,4 +69,10 @@ Vector3 box_minus(const Matrix3& R1, const Matrix3& R0);
 /// Projects a nearly orthonormal matrix onto SO(3) (closest rotation in the Frobenius norm).
 Matrix3 normalize_rotation(const Matrix3& M);
 
+/// The heading of R: the angle of its x axis projected on the frame's horizontal plane [rad].
+double yaw_of(const Matrix3& R);
+
+/// The rotation by `yaw` about z.
+Matrix3 rotation_z(double yaw);
+
 }  // namespace plumbline::geometry

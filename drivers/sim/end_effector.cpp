@@ -11,13 +11,7 @@ namespace {
 constexpr int kFrictionIterations = 10;
 constexpr double kExtensionTravel = 0.005;  // the legs extend at most 5 mm beyond rest (hanging)
 
-double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
 double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
-
-Eigen::Matrix3d rot_z(double yaw) {
-  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
 
 /// max(0, k x + c x') for x > 0: a one-sided stop that pushes, never pulls.
 double stop_force(double penetration, double rate, double k, double c) {
@@ -59,7 +53,7 @@ EndEffector::EndEffector(const EndEffectorParams& params, const WheelParams& whe
 void EndEffector::reset(const BodyState& base) {
   update_rigid_pose(base);
   v_BT_ = base.v_BI_B;
-  yaw_ = yaw_of(R_BT_);
+  yaw_ = geometry::yaw_of(R_BT_);
   yaw_rate_ = 0.0;
   in_contact_ = false;
   contacts_ = {};
@@ -73,7 +67,7 @@ void EndEffector::set_platform_state(const Eigen::Vector3d& p_BT, const Eigen::V
   v_BT_ = v_BT_B;
   yaw_ = yaw;
   yaw_rate_ = yaw_rate;
-  R_BT_ = rot_z(yaw);
+  R_BT_ = geometry::rotation_z(yaw);
 }
 
 void EndEffector::set_wheel_command(const std::array<double, 3>& omega) {
@@ -91,10 +85,10 @@ void EndEffector::update_rigid_pose(const BodyState& base) {
 
 void EndEffector::update_orientation(const BodyState& base) {
   if (in_contact_) {
-    R_BT_ = rot_z(yaw_);  // the wheels hold the platform level against the ceiling
+    R_BT_ = geometry::rotation_z(yaw_);  // the wheels hold the platform level against the ceiling
   } else {
     const Eigen::Matrix3d R_BS = base.R_BI * X_IS_.rotation();
-    R_BT_ = R_BS * rot_z(wrap_angle(yaw_ - yaw_of(R_BS)));
+    R_BT_ = R_BS * geometry::rotation_z(wrap_angle(yaw_ - geometry::yaw_of(R_BS)));
   }
 }
 
@@ -144,7 +138,7 @@ void EndEffector::add_forces(BaseBody& base) {
   base.add_force_at(-f_B, p_BT_);
 
   // Yaw coupling: weak torsion spring with an end stop (the legs allow some twist).
-  const double rel = wrap_angle(yaw_ - yaw_of(R_BS));
+  const double rel = wrap_angle(yaw_ - geometry::yaw_of(R_BS));
   const double rel_rate = yaw_rate_ - w_B.z();
   const double arm2 = wheel_params_.mount_radius * wheel_params_.mount_radius;
   double tau = -params_.k_yaw * rel - params_.yaw_damping * rel_rate;
@@ -319,7 +313,7 @@ double EndEffector::platform_energy(const BodyState& base) const {
   const Eigen::Vector3d p_BS = base.R_BI * X_IS_.translation() + base.p_BI;
   const Eigen::Vector3d d = R_BS.transpose() * (p_BT_ - p_BS) - Eigen::Vector3d(0.0, 0.0, params_.rest_height);
   const Eigen::Vector3d v_rel = v_BT_ - base.v_BI_B;
-  const double rel_yaw = wrap_angle(yaw_ - yaw_of(R_BS));
+  const double rel_yaw = wrap_angle(yaw_ - geometry::yaw_of(R_BS));
   return 0.5 * params_.moving_mass * v_rel.squaredNorm() + 0.5 * params_.yaw_inertia * yaw_rate_ * yaw_rate_ +
          0.5 * params_.k_lateral * (d.x() * d.x() + d.y() * d.y()) + 0.5 * params_.k_z * d.z() * d.z() +
          0.5 * params_.k_yaw * rel_yaw * rel_yaw;

@@ -16,7 +16,6 @@ Eigen::Vector3d normal3(Random& r, double sigma) {
   return Eigen::Vector3d(x, y, z);
 }
 
-Eigen::Matrix3d rot_z(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 }  // namespace
 
@@ -41,7 +40,7 @@ VioModel::VioModel(const VioParams& params, bool frozen, Random random, const ge
     : params_(params), frozen_(frozen), random_(random) {
   // The T265 starts its frame at its first pose, gravity aligned: keep the yaw, drop the tilt.
   const Eigen::Matrix3d& R = X_BV0.rotation();
-  X_BO_ = geometry::RigidTransform(rot_z(std::atan2(R(1, 0), R(0, 0))), X_BV0.translation());
+  X_BO_ = geometry::RigidTransform(geometry::rotation_z(geometry::yaw_of(R)), X_BV0.translation());
 }
 
 void VioModel::advance(double dt, double distance) {
@@ -54,7 +53,7 @@ void VioModel::advance(double dt, double distance) {
     ++jumps_;
   }
   // Drift of O seen from B: O moves and turns about its own origin.
-  X_BO_ = geometry::RigidTransform(X_BO_.rotation() * rot_z(dyaw), X_BO_.translation() + dp);
+  X_BO_ = geometry::RigidTransform(X_BO_.rotation() * geometry::rotation_z(dyaw), X_BO_.translation() + dp);
 }
 
 VioSample VioModel::sample(TimeNs t, const geometry::RigidTransform& X_BV) {

@@ -2,12 +2,11 @@
 
 #include <cmath>
 
+#include "core/geometry/so3.hpp"
+
 namespace plumbline::experiments {
-namespace {
 
-double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
-}  // namespace
+using geometry::yaw_of;
 
 E1Controller::E1Controller(const E1ControllerParams& params, const drivers::sim::Scenario& scenario,
                            const CircleTrajectory& trajectory)

@@ -62,9 +62,7 @@ int run(const MissionOptions& o) {
   for (const missions::PlanIssue& e : parsed.errors) std::cerr << missions::format_issue(o.plan, e) << "\n";
   if (!parsed.ok()) return 2;
 
-  runtime::LockstepOptions options;
-  options.params.extrinsics = scenario.cad_extrinsics;
-  options.params.p_B_station = scenario.station;
+  runtime::LockstepOptions options = runtime::options_for(scenario);
   options.perfect_state = o.state == "perfect";
   if (!options.perfect_state) options.estimator = config::load_estimator_params(o.estimator);
   options.max_sim_time = o.max_time;

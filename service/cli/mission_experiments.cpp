@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/geometry/so3.hpp"
 #include "missions/plan/plan_format.hpp"
 #include "service/runtime/lockstep_mission.hpp"
 
@@ -78,9 +79,7 @@ missions::Plan file_plan(const std::string& path) {
 }
 
 runtime::LockstepOptions lockstep_options(const MissionExperimentOptions& o, const drivers::sim::Scenario& scenario) {
-  runtime::LockstepOptions l;
-  l.params.extrinsics = scenario.cad_extrinsics;
-  l.params.p_B_station = scenario.station;
+  runtime::LockstepOptions l = runtime::options_for(scenario);
   l.perfect_state = o.perfect_state;
   l.estimator = o.estimator;
   l.max_sim_time = 3600.0;
@@ -103,8 +102,7 @@ struct ConvergenceTrial {
 
 class ConvergenceRecorder {
  public:
-  explicit ConvergenceRecorder(const missions::Plan& plan) : plan_(plan) {}
-  void operator()(const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
+  void operator()(const runtime::CycleRecord& r, const drivers::sim::MockRobot&) {
     const missions::Phase phase = r.sequencer.phase;
     const bool navigating = phase == missions::Phase::kNavigate;
     if (!r.sequencer.target_index) {
@@ -113,8 +111,6 @@ class ConvergenceRecorder {
     }
     // The policy's own error: the believed pen tip (filtered, as the sequencer judges it) to the target,
     // as the paper's E2 measures the policy's convergence; the true one includes the calibration error.
-    (void)robot;
-    (void)plan_;
     const double error = r.tool_error;
     if (navigating && last_phase_ != missions::Phase::kNavigate) {
       trials_.push_back({error * 1e3, -1.0, 0.0, {}});
@@ -140,14 +136,13 @@ class ConvergenceRecorder {
   const std::vector<ConvergenceTrial>& trials() const { return trials_; }
 
  private:
-  const missions::Plan& plan_;
   std::vector<ConvergenceTrial> trials_;
   missions::Phase last_phase_ = missions::Phase::kIdle;
   TimeNs start_ = 0, last_above_ = 0;
   bool open_ = false;
 };
 
-double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+using geometry::yaw_of;
 
 /// E6: the global yaw error over a flight, and when it last exceeded 0.2 deg.
 struct YawRecorder {
@@ -214,7 +209,7 @@ json run_mission_experiment(const MissionExperimentOptions& o) {
     if (o.experiment == MissionExperiment::kEeConvergence) {
       scenario.seed = seed;
       const missions::Plan plan = convergence_plan(o.trials, scenario);
-      ConvergenceRecorder recorder(plan);
+      ConvergenceRecorder recorder;
       runtime::LockstepOptions l = lockstep_options(o, scenario);
       l.trace = std::ref(recorder);
       const runtime::LockstepResult r = runtime::run_lockstep_mission("e2", plan, scenario, l);

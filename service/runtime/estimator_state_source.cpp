@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Geometry>
+#include "core/geometry/so3.hpp"
 
 namespace plumbline::runtime {
 
@@ -51,8 +51,7 @@ StateEstimate EstimatorStateSource::estimate(TimeNs, const geometry::RigidTransf
     Eigen::Matrix3d R_BO = X_BO_guess_.rotation();
     if (heading_guess_) {
       const Eigen::Matrix3d& R_OI = first_prism_X_OI_.rotation();
-      R_BO = Eigen::AngleAxisd(*heading_guess_ - std::atan2(R_OI(1, 0), R_OI(0, 0)), Eigen::Vector3d::UnitZ())
-                 .toRotationMatrix();
+      R_BO = geometry::rotation_z(*heading_guess_ - geometry::yaw_of(R_OI));
     }
     const Eigen::Vector3d p_OP = first_prism_X_OI_.translation() + first_prism_X_OI_.rotation() * p_IP_;
     s.X_BO = geometry::RigidTransform(R_BO, first_prism_->p_BP - R_BO * p_OP);

@@ -3,13 +3,20 @@
 #include <chrono>
 #include <cmath>
 
-#include <Eigen/Geometry>
+#include "core/geometry/so3.hpp"
 
 #include "drivers/sim/mock_robot.hpp"
 #include "service/runtime/estimator_state_source.hpp"
 #include "service/runtime/perfect_state_source.hpp"
 
 namespace plumbline::runtime {
+
+LockstepOptions options_for(const drivers::sim::Scenario& scenario) {
+  LockstepOptions options;
+  options.params.extrinsics = scenario.cad_extrinsics;
+  options.params.p_B_station = scenario.station;
+  return options;
+}
 
 std::vector<missions::TargetState> targets_of(const missions::Plan& plan) {
   std::vector<missions::TargetState> targets;
@@ -33,8 +40,7 @@ LockstepResult run_lockstep_mission(const std::string& mission_id, const mission
   if (!options.estimator.closed_form_global_init) {
     // The paper's method: a guessed X_BO, here the heading the robot was placed at (plus the guess's
     // error) at its surveyed home; O starts at the VIO camera's first pose, gravity-aligned.
-    const Eigen::Matrix3d R_BO =
-        Eigen::AngleAxisd(scenario.start.yaw + options.yaw_guess_error, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R_BO = geometry::rotation_z(scenario.start.yaw + options.yaw_guess_error);
     const Eigen::Vector3d p_BV = robot.X_BI().translation() + R_BO * scenario.cad_extrinsics.X_IV.translation();
     estimated.set_initial_X_BO(geometry::RigidTransform(R_BO, p_BV));
   } else {

@@ -45,6 +45,9 @@ struct LockstepResult {
   double flight_time = 0.0;  ///< takeoff to landing [s]
 };
 
+/// Options for flying `scenario`: what the software is told of it (the CAD extrinsics, the station).
+LockstepOptions options_for(const drivers::sim::Scenario& scenario);
+
 /// The targets of a plan, all pending.
 std::vector<missions::TargetState> targets_of(const missions::Plan& plan);
 

@@ -64,17 +64,15 @@ const CycleRecord& MissionRuntime::cycle() {
   // on the ground as in hover: the reading on the ground before takeoff is the zero (a tare, as a scale).
   const double raw_compression = params_.h_0 - X_ST_.translation().z();
   const missions::Phase phase_before = sequencer_.phase();
-  if (tool_fresh && (phase_before == missions::Phase::kIdle || phase_before == missions::Phase::kPreflight)) {
+  const bool on_ground = phase_before == missions::Phase::kIdle || phase_before == missions::Phase::kPreflight;
+  if (tool_fresh && on_ground) {
     ++tare_samples_;
     compression_tare_ += (raw_compression - compression_tare_) / static_cast<double>(tare_samples_);
   }
   const double compression = tool_fresh ? std::max(0.0, raw_compression - compression_tare_) : 0.0;
   // Home is where the robot stands before takeoff; re-taken while it stands, as the estimate's X_BO
   // becomes known (the first prism measurement) only after the first cycles.
-  if (!home_known_ || phase_before == missions::Phase::kIdle || phase_before == missions::Phase::kPreflight) {
-    home_ = X_BI.translation();
-    home_known_ = true;
-  }
+  if (on_ground) home_ = X_BI.translation();
 
   // First-order low-pass of the believed tip; restarts after a gap (the first cycle, a stale tool pose).
   if (filter_t_ < 0 || t - filter_t_ > params_.tool_stale_ns) {

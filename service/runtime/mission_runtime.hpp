@@ -103,7 +103,6 @@ class MissionRuntime {
   bool pen_extended_ = false;
   bool operator_link_ok_ = true;
   bool robot_link_ok_ = true;
-  bool home_known_ = false;
   Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_BT_filtered_ = Eigen::Vector3d::Zero();
   TimeNs filter_t_ = -1;

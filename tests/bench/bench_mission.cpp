@@ -16,9 +16,7 @@ void run_mission(benchmark::State& state, bool perfect) {
   drivers::sim::Scenario scenario = config::load_scenario("missions/scenarios/default.json");
   const missions::PlanParseResult plan =
       missions::parse_plan_file("missions/examples/single-point.json", std::nullopt, {});
-  runtime::LockstepOptions options;
-  options.params.extrinsics = scenario.cad_extrinsics;
-  options.params.p_B_station = scenario.station;
+  runtime::LockstepOptions options = runtime::options_for(scenario);
   options.perfect_state = perfect;
   if (!perfect) options.estimator = config::load_estimator_params("deploy/config/estimator.json");
   double sim = 0.0, wall = 0.0;

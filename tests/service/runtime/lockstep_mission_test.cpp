@@ -23,9 +23,7 @@ missions::Plan load_plan(const std::string& name) {
 LockstepResult fly(const std::string& plan_name, std::uint64_t seed) {
   drivers::sim::Scenario scenario = config::load_scenario(kRoot + "/missions/scenarios/default.json");
   scenario.seed = seed;
-  LockstepOptions options;
-  options.params.extrinsics = scenario.cad_extrinsics;
-  options.params.p_B_station = scenario.station;
+  LockstepOptions options = options_for(scenario);
   options.perfect_state = true;
   options.max_sim_time = 1200.0;
   return run_lockstep_mission("test", load_plan(plan_name), scenario, options);
