@@ -13,8 +13,17 @@ Eigen::Vector3d clip_norm(const Eigen::Vector3d& v, double limit) {
   return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
 }
 
+// The rotation by `yaw` about z (geometry::rotation_z, with one sincos).
+Eigen::Matrix3d rotation_about_z(double yaw) {
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
+  Eigen::Matrix3d R;
+  R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return R;
+}
+
 // The rotation about O's z with the heading of R.
-Eigen::Matrix3d heading_only(const Eigen::Matrix3d& R) { return geometry::rotation_z(geometry::yaw_of(R)); }
+Eigen::Matrix3d heading_only(const Eigen::Matrix3d& R) { return rotation_about_z(geometry::yaw_of(R)); }
 
 // The acceleration that brings velocity v to rest in one step, within the limit.
 Eigen::Vector3d braking(const Eigen::Vector3d& v, double dt, double limit) { return clip_norm(-v / dt, limit); }
@@ -55,8 +64,13 @@ const BaseReference& BaseReferenceIntegrator::step(TimeNs t_ns, const Eigen::Mat
   w_O_ = clip_norm(w_O_ + alpha * dt, limits_.max_angular_velocity);
   if (limits_.level_attitude) w_O_.head<2>().setZero();
   reference_.X_OI.set_translation(reference_.X_OI.translation() + reference_.v_OI_O * dt);
-  reference_.X_OI.set_rotation(geometry::exp_so3(w_O_ * dt) * reference_.X_OI.rotation());
-  if (limits_.level_attitude) reference_.X_OI.set_rotation(heading_only(reference_.X_OI.rotation()));
+  if (limits_.level_attitude) {
+    // w_O = (0, 0, w_z): Exp(w_O dt) R turns R's heading by w_z dt, so the level rotation with the new
+    // heading is rotation_z(yaw_of(R) + w_z dt), without the exponential and the product.
+    reference_.X_OI.set_rotation(rotation_about_z(geometry::yaw_of(reference_.X_OI.rotation()) + w_O_.z() * dt));
+  } else {
+    reference_.X_OI.set_rotation(geometry::exp_so3(w_O_ * dt) * reference_.X_OI.rotation());
+  }
   hold_within_lead(X_OI, v_OI_O, X_OI.rotation() * w_OI_I);
   const Eigen::Matrix3d R_IO = reference_.X_OI.rotation().transpose();
   reference_.w_OI_I = R_IO * w_O_;
@@ -85,19 +99,23 @@ void BaseReferenceIntegrator::hold_within_lead(const geometry::RigidTransform& X
   reference_.X_OI.set_translation(X_OI.translation() + lead);
 
   // Rotation lead, measured in O: R_ref = Exp(phi) R_est. The trace gives cos |phi| cheaply; the
-  // logarithm is only needed at the limit.
+  // axis is only needed beyond the limit.
   const Eigen::Matrix3d R_lead = reference_.X_OI.rotation() * X_OI.rotation().transpose();
-  if (0.5 * (R_lead.trace() - 1.0) >= std::cos(limits_.max_angle_lead)) {
+  if (0.5 * (R_lead.trace() - 1.0) >= cos_max_angle_lead_) {
     return;
   }
-  const Eigen::Vector3d phi = geometry::log_so3(R_lead);
-  const double angle = phi.norm();
-  if (angle > limits_.max_angle_lead) {
-    const Eigen::Vector3d axis = phi / angle;
-    reference_.X_OI.set_rotation(geometry::exp_so3(axis * limits_.max_angle_lead) * X_OI.rotation());
-    const double outward = (w_O_ - w_OI_O).dot(axis);
-    if (outward > 0.0) w_O_ -= outward * axis;
-  }
+  // |phi| > max_angle_lead: vee of R's skew part is sin|phi| times the axis, which fixes the axis unless
+  // |phi| is near pi (sin small: then the logarithm). Held on the boundary: Exp(axis max_angle_lead) R_est
+  // by Rodrigues with the limit's sine and cosine precomputed.
+  const Eigen::Vector3d s_axis(0.5 * (R_lead(2, 1) - R_lead(1, 2)), 0.5 * (R_lead(0, 2) - R_lead(2, 0)),
+                               0.5 * (R_lead(1, 0) - R_lead(0, 1)));
+  const double s_norm = s_axis.norm();
+  const Eigen::Vector3d axis = s_norm > 1e-3 ? Eigen::Vector3d(s_axis / s_norm) : geometry::log_so3(R_lead).normalized();
+  const Eigen::Matrix3d K = geometry::hat(axis);
+  const Eigen::Matrix3d R_limit = Eigen::Matrix3d::Identity() + sin_max_angle_lead_ * K + (1.0 - cos_max_angle_lead_) * (K * K);
+  reference_.X_OI.set_rotation(R_limit * X_OI.rotation());
+  const double outward = (w_O_ - w_OI_O).dot(axis);
+  if (outward > 0.0) w_O_ -= outward * axis;
 }
 
 }  // namespace plumbline::control

@@ -15,6 +15,7 @@
 // BaseReference wants it.
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "core/common/commands.hpp"
 #include "core/common/time.hpp"
@@ -25,7 +26,10 @@ namespace plumbline::control {
 
 class BaseReferenceIntegrator {
  public:
-  explicit BaseReferenceIntegrator(const BaseReferenceLimits& limits) : limits_(limits) {}
+  explicit BaseReferenceIntegrator(const BaseReferenceLimits& limits)
+      : limits_(limits),
+        cos_max_angle_lead_(std::cos(limits.max_angle_lead)),
+        sin_max_angle_lead_(std::sin(limits.max_angle_lead)) {}
 
   /// Starts the reference at the given state (the estimate at takeoff or a phase change).
   void reset(const geometry::RigidTransform& X_OI, const Eigen::Vector3d& v_OI_O, const Eigen::Vector3d& w_OI_I);
@@ -48,6 +52,8 @@ class BaseReferenceIntegrator {
                         const Eigen::Vector3d& w_OI_O);
 
   BaseReferenceLimits limits_;
+  double cos_max_angle_lead_;
+  double sin_max_angle_lead_;
   BaseReference reference_;
   Eigen::Vector3d w_O_ = Eigen::Vector3d::Zero();
   bool initialized_ = false;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "core/rmp/policies.hpp"
 #include "core/rmp/rmp.hpp"
 
 namespace plumbline::control {
@@ -15,6 +14,7 @@ using rmp::PolicyId;
 NavigationCycle::NavigationCycle(const NavigationParams& params, const geometry::RobotExtrinsics& extrinsics)
     : params_(params),
       extrinsics_(extrinsics),
+      policies_(params.policies, extrinsics),
       base_(params.base),
       end_effector_(params.end_effector, params.wheels) {}
 
@@ -30,7 +30,7 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
     base_.reset(in.X_OI, in.v_OI_O, in.w_OI_I);
   }
 
-  rmp::PolicyInputs p;
+  rmp::PolicyInputs& p = policy_inputs_;
   p.X_OI = in.X_OI;
   p.v_OI_O = base_.reference().v_OI_O;
   p.w_OI_I = in.X_OI.rotation().transpose() * base_.angular_velocity_O();
@@ -40,20 +40,18 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
   p.depth = in.depth;
   p.has_depth = in.has_depth;
   p.p_BT_target = in.p_BT_target;
+  p.v_BT_target = in.v_BT_target;
+  p.a_BT_target = in.a_BT_target;
   p.p_B_station = in.p_B_station;
   p.v_ee_B = end_effector_.velocity_B().head<2>();
   p.spring_tare = in.spring_tare;
 
-  const rmp::PolicyParams& pp = params_.policies;
-  std::array<rmp::PolicyValue, rmp::kPolicyCount> values;
-  values[rmp::index_of(PolicyId::kEeNavigation)] = rmp::ee_navigation(p, extrinsics_, pp.ee_navigation);
-  values[rmp::index_of(PolicyId::kSpringLoading)] = rmp::spring_loading(p, extrinsics_, pp.spring_loading);
-  values[rmp::index_of(PolicyId::kDepthServoing)] = rmp::depth_servoing(p, pp.depth_servoing);
-  values[rmp::index_of(PolicyId::kEeFollowing)] = rmp::ee_following(p, extrinsics_, pp.ee_following);
-  values[rmp::index_of(PolicyId::kPrismTracking)] = rmp::prism_tracking(p, extrinsics_, pp.prism_tracking);
+  std::array<rmp::PolicyValue, rmp::kPolicyCount>& values = values_;
+  const rmp::PolicyFrames frames = policies_.evaluate(p, values);
 
   // Every base Jacobian is blockdiag(R_XO, R_XO), so the 6-D sum splits exactly into a linear and an
-  // angular 3-D one (the summed metric is block-diagonal): two 3x3 solves instead of one 6x6.
+  // angular 3-D one (the summed metric is block-diagonal): two 3x3 solves instead of one 6x6. A policy
+  // on O's own axes (R_XO = I) adds its diagonal; the others one Jacobian row per weighted axis.
   NavigationTelemetry& tm = output_.telemetry;
   rmp::RmpAccumulator<3> linear_sum;
   rmp::RmpAccumulator<3> angular_sum;
@@ -64,22 +62,32 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
     const bool enabled = in.enabled[k] && !forced_off_[k];
     v.task.metric *= enabled ? 1.0 : 0.0;
     tm.policies[k] = {enabled, v.valid, v.task.metric, v.task.f};
+    const rmp::Vector6& a = v.task.metric;
+    const rmp::Vector6& f = v.task.f;
     if (i == rmp::index_of(PolicyId::kEeNavigation)) {
-      ee_sum.add<6>(v.task, rmp::end_effector_jacobian());
+      // end_effector_jacobian(): task x, y, yaw are configuration axes 0, 1, 2; z, roll and pitch do
+      // not reach the planar end-effector.
+      if (a(0) != 0.0) ee_sum.add_axis(0, a(0), f(0));
+      if (a(1) != 0.0) ee_sum.add_axis(1, a(1), f(1));
+      if (a(5) != 0.0) ee_sum.add_axis(2, a(5), f(5));
+    } else if (v.identity_jacobian) {
+      linear_sum.add_diagonal(f.head<3>(), a.head<3>());
+      angular_sum.add_diagonal(f.tail<3>(), a.tail<3>());
     } else {
-      linear_sum.add<3>(rmp::DiagonalRmp<3>{v.task.f.head<3>(), v.task.metric.head<3>()}, v.R_XC);
-      angular_sum.add<3>(rmp::DiagonalRmp<3>{v.task.f.tail<3>(), v.task.metric.tail<3>()}, v.R_XC);
+      for (int r = 0; r < 3; ++r) {
+        if (a(r) != 0.0) linear_sum.add_row(a(r), f(r), v.R_XC.row(r).transpose());
+        if (a(3 + r) != 0.0) angular_sum.add_row(a(3 + r), f(3 + r), v.R_XC.row(r).transpose());
+      }
     }
   }
   if (in.has_base_goal) {
     // The goal attractor acts in O itself: its Jacobian is the identity.
     const BaseGoalParams& g = params_.base_goal;
     const Eigen::Vector3d error = in.p_OI_goal - in.X_OI.translation();
-    rmp::DiagonalRmp<3> goal;
-    goal.f = rmp::attractor_accel<3>(error, base_.reference().v_OI_O, g.attractor);
-    goal.metric = Eigen::Vector3d(g.weight, g.weight, in.base_goal_z ? g.weight : 0.0);
-    linear_sum.add<3>(goal, Eigen::Matrix3d::Identity());
-    tm.base_goal_accel_O = goal.f;
+    const Eigen::Vector3d goal_f =
+        rmp::attractor_accel<3>(error, base_.reference().v_OI_O - in.v_OI_goal, g.attractor) + in.a_OI_goal;
+    linear_sum.add_diagonal(goal_f, Eigen::Vector3d(g.weight, g.weight, in.base_goal_z ? g.weight : 0.0));
+    tm.base_goal_accel_O = goal_f;
   } else {
     tm.base_goal_accel_O.setZero();
   }
@@ -94,7 +102,7 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
                             in.w_OI_I, dt);
 
   // T's attitude in B; without a tool pose T is taken aligned with S (its rest attitude).
-  Eigen::Matrix3d R_BT = (in.X_BO * in.X_OI * extrinsics_.X_IS).rotation();
+  Eigen::Matrix3d R_BT = in.X_BO.rotation() * frames.R_OS;
   if (in.has_tool_pose) {
     R_BT = R_BT * in.X_ST.rotation();
   }

@@ -23,6 +23,7 @@
 #include "core/control/navigation_telemetry.hpp"
 #include "core/geometry/frame_chain.hpp"
 #include "core/geometry/rigid_transform.hpp"
+#include "core/rmp/policies.hpp"
 #include "core/rmp/policy_id.hpp"
 
 namespace plumbline::control {
@@ -39,12 +40,20 @@ struct NavigationInputs {
   double depth = 0.0;                                ///< latest depth distance to the ceiling [m]
   bool has_depth = false;                            ///< depth is current
   Eigen::Vector3d p_BT_target = Eigen::Vector3d::Zero();  ///< marking target in B [m]
+  /// A moving target's planar velocity and acceleration in B (rmp::PolicyInputs; zero for a point).
+  Eigen::Vector2d v_BT_target = Eigen::Vector2d::Zero();
+  Eigen::Vector2d a_BT_target = Eigen::Vector2d::Zero();
   Eigen::Vector3d p_B_station = Eigen::Vector3d::Zero();  ///< total station position in B [m]
   rmp::PolicyMask enabled = rmp::kAllPoliciesOff;         ///< the sequencer's choice for this phase
   /// Free flight: the base's goal position in O (BaseGoalParams); on z too unless base_goal_z is false
   /// (depth servoing owns z while the goal holds x and y).
   bool has_base_goal = false;
   Eigen::Vector3d p_OI_goal = Eigen::Vector3d::Zero();
+  /// A moving goal (a trajectory, experiment E1): its velocity [m/s] and acceleration [m/s^2] in O; the
+  /// goal attractor then damps the velocity relative to the goal's and adds its acceleration. Zero for
+  /// a fixed goal.
+  Eigen::Vector3d v_OI_goal = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_OI_goal = Eigen::Vector3d::Zero();
   bool base_goal_z = true;
   /// Spring compression under the platform's own weight [m] (rmp::PolicyInputs::spring_tare).
   double spring_tare = 0.0;
@@ -83,6 +92,9 @@ class NavigationCycle {
  private:
   NavigationParams params_;
   geometry::RobotExtrinsics extrinsics_;
+  rmp::PolicyEvaluator policies_;
+  rmp::PolicyInputs policy_inputs_;                               // per cycle; members so nothing is
+  std::array<rmp::PolicyValue, rmp::kPolicyCount> values_;        // re-initialized every cycle
   BaseReferenceIntegrator base_;
   EndEffectorIntegrator end_effector_;
   rmp::PolicyMask forced_off_ = rmp::kAllPoliciesOff;

@@ -1,4 +1,4 @@
 # Riemannian Motion Policies: policy values, natural-form resolution, the attractor, the five policies.
 plumbline_module(NAME core_rmp
-  SOURCES attractor.cpp policies.cpp
+  SOURCES policies.cpp
   PUBLIC_DEPS plumbline::core_geometry plumbline::core_common Eigen3::Eigen)

@@ -18,6 +18,9 @@
 // overflows; for large c z it underflows to 0 and h(z) = z exactly.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
 
 namespace plumbline::rmp {
 
@@ -29,10 +32,27 @@ struct AttractorParams {
 };
 
 /// softplus(y) = log(1 + exp(y)) without overflow for large y or loss of precision for very negative y.
-double softplus(double y);
+/// Inline (with h and the attractors below): the 200 Hz cycle evaluates it for every policy.
+inline double softplus(double y) {
+  if (std::abs(y) < 0.1) {
+    // Near zero (the policies' usual case: 2 c |z| is small close to the target) the Maclaurin series
+    // ln 2 + y/2 + log cosh(y/2) = ln 2 + y/2 + y^2/8 - y^4/192 + y^6/2880 - 17 y^8/645120
+    // + 31 y^10/14515200, whose next term (691 y^12 / 1915994400 < 4e-19 at |y| < 0.1) is below double
+    // precision relative to ln 2: exact to rounding, and cheaper than exp and log1p.
+    const double y2 = y * y;
+    return std::log(2.0) + 0.5 * y +
+           y2 * (1.0 / 8.0 +
+                 y2 * (-1.0 / 192.0 + y2 * (1.0 / 2880.0 + y2 * (-17.0 / 645120.0 + y2 * (31.0 / 14515200.0)))));
+  }
+  // log(1 + e^y) = max(y, 0) + log1p(e^-|y|): the exponent is never positive.
+  return std::max(y, 0.0) + std::log1p(std::exp(-std::abs(y)));
+}
 
 /// h(z) = z + c log(1 + exp(-2 c z)) for c > 0.
-double soft_normalization_h(double z, double c);
+inline double soft_normalization_h(double z, double c) {
+  assert(c > 0.0 && "soft-normalization needs c > 0");
+  return z + c * softplus(-2.0 * c * z);
+}
 
 /// s(z) = z / h(|z|).
 template <int N>
@@ -48,6 +68,8 @@ Eigen::Matrix<double, N, 1> attractor_accel(const Eigen::Matrix<double, N, 1>& e
 }
 
 /// The scalar attractor, for one-dimensional tasks.
-double attractor_accel(double error, double xdot, const AttractorParams& p);
+inline double attractor_accel(double error, double xdot, const AttractorParams& p) {
+  return p.alpha * error / soft_normalization_h(std::abs(error), p.c) - p.beta * xdot;
+}
 
 }  // namespace plumbline::rmp

@@ -12,6 +12,7 @@
 //
 //   policy          task variable x                          target x_0         velocity damped
 //   ee_navigation   p_BT (x, y) = (X_BO X_OI X_IS X_ST).p     target (x, y) in B  commanded EE velocity in B
+//                   (a moving target adds its acceleration and is damped relative to its velocity)
 //   spring_loading  base z in S: compression c = h_0 - z(p_ST) c*                 base velocity along z_S
 //   depth_servoing  base z in I: d = depth - platform offset   contact distance   base velocity along z_I
 //   ee_following    -(R_OS p_ST) (x, y) in O, horizontal       0                  base minus EE velocity, in O
@@ -32,9 +33,11 @@
 // zero metric. Enabling is done by the caller, by scaling the metric (NavigationCycle).
 
 #include <Eigen/Core>
+#include <array>
 
 #include "core/geometry/frame_chain.hpp"
 #include "core/geometry/rigid_transform.hpp"
+#include "core/rmp/policy_id.hpp"
 #include "core/rmp/policy_params.hpp"
 #include "core/rmp/rmp.hpp"
 
@@ -55,6 +58,11 @@ struct PolicyInputs {
   Eigen::Vector3d p_BT_target = Eigen::Vector3d::Zero();  ///< marking target in B [m]
   Eigen::Vector3d p_B_station = Eigen::Vector3d::Zero();  ///< total station in B [m]
   Eigen::Vector2d v_ee_B = Eigen::Vector2d::Zero();       ///< commanded planar EE velocity in B [m/s]
+  /// A moving target (a trajectory, as in experiment E1): its planar velocity [m/s] and acceleration
+  /// [m/s^2] in B. ee_navigation then damps the velocity relative to the target's and adds its
+  /// acceleration, f = a_0 + alpha s(x_0 - x) - beta (xdot - xdot_0); both zero for a marking point.
+  Eigen::Vector2d v_BT_target = Eigen::Vector2d::Zero();
+  Eigen::Vector2d a_BT_target = Eigen::Vector2d::Zero();
   /// Compression of the free springs under the platform's own weight [m] (measured on the ground before
   /// takeoff): spring loading counts the compression from there, as the sequencer does.
   double spring_tare = 0.0;
@@ -64,6 +72,9 @@ struct PolicyInputs {
 struct PolicyValue {
   DiagonalRmp<6> task;                                   ///< (x, y, z, roll, pitch, yaw) of frame X
   Eigen::Matrix3d R_XC = Eigen::Matrix3d::Identity();  ///< configuration axes into task axes
+  /// R_XC is the identity (task axes = configuration axes): the pull-back is a plain diagonal sum
+  /// (RmpAccumulator::add_diagonal).
+  bool identity_jacobian = true;
   bool valid = false;                                    ///< inputs present; otherwise metric = 0
 };
 
@@ -76,6 +87,29 @@ PolicyValue ee_following(const PolicyInputs& in, const geometry::RobotExtrinsics
                          const EeFollowingParams& p);
 PolicyValue prism_tracking(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
                            const PrismTrackingParams& p);
+
+/// The frames the policies of a cycle share.
+struct PolicyFrames {
+  geometry::RigidTransform X_BI;                       ///< X_BO X_OI
+  Eigen::Matrix3d R_OS = Eigen::Matrix3d::Identity();  ///< R_OI R_IS
+};
+
+/// The five policies of one control cycle, indexed by PolicyId (what NavigationCycle runs at 200 Hz).
+/// Gives the values of the five functions above, but computes the frames they share once (returned
+/// for the caller's own use), and the constants of its parameters once at construction.
+class PolicyEvaluator {
+ public:
+  PolicyEvaluator(const PolicyParams& params, const geometry::RobotExtrinsics& extrinsics);
+
+  PolicyFrames evaluate(const PolicyInputs& in, std::array<PolicyValue, kPolicyCount>& out) const;
+
+  const PolicyParams& params() const { return params_; }
+
+ private:
+  PolicyParams params_;
+  geometry::RobotExtrinsics extrinsics_;
+  double cos_plane_max_angle_;
+};
 
 /// The geometry prism tracking works with, exposed for tests and telemetry.
 struct PrismPlaneGeometry {

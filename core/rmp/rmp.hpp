@@ -149,6 +149,52 @@ void cholesky_solve_in_place(Matrix<N>& S, int n, Vector<N>& y) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// The full-rank case of resolve() for N = 3 in closed form: an LDL^T factorization with the same
+/// complete diagonal pivoting as PivotedCholesky (each pivot the largest remaining Schur-complement
+/// diagonal, the same `> tolerance` test on it, so the same rank decision), without square roots, and
+/// the two triangular solves, all unrolled. Returns false when the rank is below 3; resolve() then takes
+/// the general path.
+inline bool solve_full_rank_3(const Vector<3>& b, const Matrix<3>& M, double tolerance, Vector<3>& x) {
+  int i = 0;  // first pivot: the largest diagonal (the first of equal ones, as PivotedCholesky)
+  if (M(1, 1) > M(i, i)) i = 1;
+  if (M(2, 2) > M(i, i)) i = 2;
+  int j = i == 0 ? 1 : 0;
+  int k = i == 2 ? 1 : 2;
+  const double d0 = M(i, i);
+  if (!(d0 > tolerance)) return false;
+  const double lj = M(j, i) / d0;
+  const double lk = M(k, i) / d0;
+  double s_jj = M(j, j) - M(j, i) * lj;
+  double s_kk = M(k, k) - M(k, i) * lk;
+  const double s_jk = M(k, j) - M(k, i) * lj;
+  double l_j = lj, l_k = lk;
+  if (s_kk > s_jj) {
+    std::swap(j, k);
+    std::swap(s_jj, s_kk);
+    std::swap(l_j, l_k);
+  }
+  const double d1 = s_jj;
+  if (!(d1 > tolerance)) return false;
+  const double l_kj = s_jk / d1;
+  const double d2 = s_kk - s_jk * l_kj;
+  if (!(d2 > tolerance)) return false;
+  // L D L^T x = b in pivot order (i, j, k): L = [1 0 0; l_j 1 0; l_k l_kj 1].
+  const double z_i = b(i);
+  const double z_j = b(j) - l_j * z_i;
+  const double z_k = b(k) - l_k * z_i - l_kj * z_j;
+  const double x_k = z_k / d2;
+  const double x_j = z_j / d1 - l_kj * x_k;
+  const double x_i = z_i / d0 - l_j * x_j - l_k * x_k;
+  x(i) = x_i;
+  x(j) = x_j;
+  x(k) = x_k;
+  return true;
+}
+
+}  // namespace detail
+
 /// The minimum-norm solution of M a = b for symmetric PSD M (a = M^+ b), see the header comment.
 template <int N>
 Resolution<N> resolve(const Vector<N>& b, const Matrix<N>& M, const ResolveTolerances& tol = {}) {
@@ -157,6 +203,13 @@ Resolution<N> resolve(const Vector<N>& b, const Matrix<N>& M, const ResolveToler
   const double scale = M.diagonal().maxCoeff();
   if (!(scale > tol.min_metric)) {  // also catches NaN in M
     return r;
+  }
+  if constexpr (N == 3) {
+    if (detail::solve_full_rank_3(b, M, tol.rank_tolerance * scale, r.accel)) {
+      r.rank = 3;
+      r.degenerate = false;
+      return r;
+    }
   }
   const PivotedCholesky<N> chol(M, tol.rank_tolerance * scale);
   const Matrix<N>& R = chol.R;
@@ -206,6 +259,13 @@ Resolution<N> resolve(const Vector<N>& b, const Matrix<N>& M, const ResolveToler
 
 /// The natural-form sum on a configuration space of dimension N: accumulates J^T A f and J^T A J of
 /// each policy, resolves once. Fixed-size; no allocation.
+///
+/// Two cheap special cases are tracked as policies are added, both exact:
+///  - one weighted axis alone (M = a j j^T): M^+ b = f j / |j|^2 in closed form;
+///  - every policy on the configuration's own axes (J = I or a selection of axes, add_diagonal and
+///    add_axis): M stays diagonal, and M^+ b is b_k / M_kk on every axis whose M_kk passes the same rank
+///    test as resolve()'s pivoted factorization (for a diagonal M its pivots are the diagonal itself),
+///    zero on the others.
 template <int N>
 class RmpAccumulator {
  public:
@@ -213,6 +273,7 @@ class RmpAccumulator {
     b_.setZero();
     M_.setZero();
     rank_one_terms_ = 0;
+    diagonal_ = true;
   }
 
   /// Adds a policy given in the configuration space itself (J = I).
@@ -220,6 +281,7 @@ class RmpAccumulator {
     b_.noalias() += rmp.A * rmp.f;
     M_ += rmp.A;
     rank_one_terms_ = kGeneral;
+    diagonal_ = false;
   }
 
   /// Adds a policy on a task space of dimension K through the Jacobian J (K x N): P-6 without its
@@ -230,6 +292,7 @@ class RmpAccumulator {
     b_.noalias() += JtA * rmp.f;
     M_.noalias() += JtA * J;
     rank_one_terms_ = kGeneral;
+    diagonal_ = false;
   }
 
   /// Adds a diagonal-metric policy through J: sum over the weighted axes k of a_k j_k^T j_k, with j_k
@@ -242,15 +305,36 @@ class RmpAccumulator {
       if (a == 0.0) {
         continue;
       }
-      const auto row = J.row(k);
-      b_.noalias() += (a * rmp.f(k)) * row.transpose();
-      M_.noalias() += a * (row.transpose() * row);
-      if (rank_one_terms_ != kGeneral) {
-        ++rank_one_terms_;
-        last_row_ = row.transpose();
-        last_f_ = rmp.f(k);
-      }
+      add_row(a, rmp.f(k), J.row(k).transpose());
     }
+  }
+
+  /// Adds one weighted task axis whose Jacobian row is j (1 x N): a j^T j and a f j^T.
+  void add_row(double a, double f, const Vector<N>& j) {
+    b_.noalias() += (a * f) * j;
+    M_.noalias() += a * (j * j.transpose());
+    diagonal_ = false;
+    note_rank_one(j, f);
+  }
+
+  /// Adds a diagonal-metric policy on the configuration's own axes (J = I).
+  void add_diagonal(const Vector<N>& f, const Vector<N>& metric) {
+    for (int k = 0; k < N; ++k) {
+      const double a = metric(k);
+      assert(a >= 0.0 && "a metric is positive semi-definite");
+      if (a == 0.0) {
+        continue;
+      }
+      add_axis(k, a, f(k));
+    }
+  }
+
+  /// Adds one weighted task axis that is configuration axis k (its Jacobian row is e_k): the selection
+  /// Jacobians of the end-effector's policy, or J = I one axis at a time.
+  void add_axis(int k, double a, double f) {
+    b_(k) += a * f;
+    M_(k, k) += a;
+    note_rank_one(Vector<N>::Unit(k), f);
   }
 
   const Vector<N>& weighted_force() const { return b_; }  ///< sum J^T A f
@@ -268,14 +352,41 @@ class RmpAccumulator {
       }
       return r;
     }
+    if (diagonal_) {
+      Resolution<N> r;
+      r.metric = M_;
+      const double scale = M_.diagonal().maxCoeff();
+      if (!(scale > tol.min_metric)) {
+        return r;
+      }
+      const double tolerance = tol.rank_tolerance * scale;
+      for (int k = 0; k < N; ++k) {
+        if (M_(k, k) > tolerance) {
+          r.accel(k) = b_(k) / M_(k, k);
+          ++r.rank;
+        }
+      }
+      r.degenerate = false;
+      return r;
+    }
     return rmp::resolve<N>(b_, M_, tol);
   }
 
  private:
   static constexpr int kGeneral = -1;
+
+  void note_rank_one(const Vector<N>& j, double f) {
+    if (rank_one_terms_ != kGeneral) {
+      ++rank_one_terms_;
+      last_row_ = j;
+      last_f_ = f;
+    }
+  }
+
   Vector<N> b_ = Vector<N>::Zero();
   Matrix<N> M_ = Matrix<N>::Zero();
   int rank_one_terms_ = 0;  ///< weighted axes added so far, or kGeneral after a full-metric policy
+  bool diagonal_ = true;    ///< every term so far on the configuration's own axes: M is diagonal
   Vector<N> last_row_ = Vector<N>::Zero();
   double last_f_ = 0.0;
 };

@@ -16,9 +16,10 @@ TEST(Softplus, IsStableForLargeArguments) {
   EXPECT_GE(softplus(-1000.0), 0.0);
   EXPECT_LT(softplus(-1000.0), 1e-300);
   EXPECT_NEAR(softplus(-30.0), std::exp(-30.0), 1e-25);
-  // The series used near zero agrees with the closed form across its switch at |y| = 1e-2.
-  for (double y = -0.03; y <= 0.03; y += 1e-4) {
-    EXPECT_NEAR(softplus(y), std::log1p(std::exp(y)), 2e-16) << y;
+  // The series used near zero agrees with the closed form across its switch at |y| = 0.1 (to 2 ulp of
+  // ln 2: the closed form itself rounds twice, in exp and in log1p).
+  for (double y = -0.13; y <= 0.13; y += 1e-4) {
+    EXPECT_NEAR(softplus(y), std::log1p(std::exp(y)), 3e-16) << y;
   }
 }
 

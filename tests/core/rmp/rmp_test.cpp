@@ -253,3 +253,78 @@ TEST(RmpResolution, NaturalFormEqualsThePapersLiteralFormOn10000RandomCases) {
 
 }  // namespace
 }  // namespace plumbline::rmp
+
+namespace plumbline::rmp {
+namespace {
+
+// The 3-D sums of the navigation cycle (base linear, base angular, end-effector) take the accumulator's
+// fast paths: the closed-form pivoted LDL^T of a full-rank 3x3 metric, the diagonal solve of policies on
+// the configuration's own axes (add_diagonal, add_axis), the single-axis closed form. 10,000 seeded cases
+// built like the cycle's (1 to 5 diagonal-metric policies, each on the configuration axes or through a
+// rotation, axes masked out at random), each equal to the paper's literal form to 1e-9 relative.
+TEST(RmpResolution, TheThreeDimensionalFastPathsEqualThePapersLiteralForm) {
+  using Mat3 = Matrix<3>;
+  using Vec3 = Vector<3>;
+  testing::Sampler s(2027);
+  int full_rank = 0, full_rank_rotated = 0, diagonal_deficient = 0, rank_one = 0, redrawn = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 10000; ++trial) {
+    std::vector<Rmp<3>> pulled;
+    RmpAccumulator<3> acc;
+    bool all_on_axes = true;
+    for (;;) {
+      pulled.clear();
+      acc.clear();
+      all_on_axes = true;
+      const int count = 1 + static_cast<int>(s.uniform(0.0, 5.0));
+      for (int i = 0; i < count; ++i) {
+        Vec3 f, metric;
+        for (int k = 0; k < 3; ++k) {
+          f(k) = s.normal(std::pow(10.0, s.uniform(-2.0, 2.0)));
+          metric(k) = s.uniform(0.0, 1.0) < 0.5 ? s.uniform(0.1, 10.0) : 0.0;
+        }
+        const bool on_axes = s.uniform(0.0, 1.0) < 0.5;
+        const Mat3 R = on_axes ? Mat3::Identity() : Mat3(geometry::exp_so3(s.rotation_vector()));
+        if (on_axes) {
+          acc.add_diagonal(f, metric);
+        } else {
+          acc.add<3>(DiagonalRmp<3>{f, metric}, R);
+          all_on_axes = false;
+        }
+        pulled.push_back(literal::pull_back<3, 3>(Rmp<3>{f, metric.asDiagonal().toDenseMatrix()}, R));
+      }
+      const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Mat3>(acc.metric()).eigenvalues();
+      double smallest = lambda.maxCoeff();
+      for (int k = 0; k < 3; ++k) {
+        if (lambda(k) > 1e-10 * lambda.maxCoeff()) smallest = std::min(smallest, lambda(k));
+      }
+      if (!(lambda.maxCoeff() > 0.0) || lambda.maxCoeff() / smallest <= 1e6) break;
+      ++redrawn;
+    }
+    const Rmp<3> literal = literal::sum<3>(pulled);
+    const Resolution<3> natural = acc.resolve();
+    if (literal.A.isZero(0.0)) {
+      EXPECT_TRUE(natural.degenerate);
+      EXPECT_EQ(natural.accel, Vec3::Zero());
+      continue;
+    }
+    if (natural.rank == 3) ++full_rank;
+    if (natural.rank == 3 && !all_on_axes) ++full_rank_rotated;
+    if (natural.rank < 3 && natural.rank > 1 && all_on_axes) ++diagonal_deficient;
+    if (natural.rank == 1) ++rank_one;
+    const double error = (natural.accel - literal.f).norm() / literal.f.norm();
+    worst = std::max(worst, error);
+    ASSERT_LE(error, 1e-9) << "trial " << trial << ", rank " << natural.rank;
+    ASSERT_LE((natural.metric - literal.A).norm(), 1e-12 * literal.A.norm()) << "trial " << trial;
+  }
+  EXPECT_GT(full_rank_rotated, 1000) << "the closed-form full-rank path must be exercised";
+  EXPECT_GT(diagonal_deficient, 500) << "the diagonal path must be exercised with axes left out";
+  EXPECT_GT(rank_one, 500) << "the single-axis path must be exercised";
+  EXPECT_LT(redrawn, 500);
+  std::printf("3-D fast paths vs literal: worst relative error %.3g (%d full rank, %d of them rotated, %d diagonal "
+              "rank-deficient, %d rank one, %d redrawn)\n",
+              worst, full_rank, full_rank_rotated, diagonal_deficient, rank_one, redrawn);
+}
+
+}  // namespace
+}  // namespace plumbline::rmp
