@@ -46,7 +46,7 @@ struct ImpedanceParams {
 
 /// Ornstein-Uhlenbeck disturbance per axis: dx = -x/tau dt + sigma sqrt(2/tau) dW (stationary std sigma).
 struct DisturbanceParams {
-  double force_sigma = 0.9;    ///< [N] per axis (SPEC 6 default 0.3; tuned to E1's free flight, docs/mock-robot.md)
+  double force_sigma = 1.3;    ///< [N] per axis (SPEC 6 default 0.3; tuned to E1's free flight, docs/mock-robot.md)
   double force_tau = 0.5;      ///< [s] (default)
   double torque_sigma = 0.03;  ///< [N m] per axis (default; tuned: E1)
   double torque_tau = 0.5;     ///< [s] (default)

@@ -1,7 +1,7 @@
 # The `plumbline` command-line tool: one file per subcommand.
 # The paper's experiments against the mock robot, a library so the tests can run them at reduced size.
 plumbline_module(NAME plumbline_experiments
-  SOURCES circle_trajectory.cpp e1_controller.cpp ablation_experiment.cpp mission_experiments.cpp
+  SOURCES circle_trajectory.cpp ablation_experiment.cpp mission_experiments.cpp
   PUBLIC_DEPS plumbline::drivers_sim plumbline::service_runtime plumbline::missions_plan nlohmann_json::nlohmann_json)
 
 add_executable(plumbline main.cpp plan_command.cpp experiment_command.cpp mission_command.cpp)

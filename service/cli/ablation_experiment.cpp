@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/control/navigation_cycle.hpp"
 #include "drivers/sim/mock_robot.hpp"
-#include "service/cli/e1_controller.hpp"
+#include "service/cli/circle_trajectory.hpp"
+#include "service/runtime/perfect_state_source.hpp"
 
 namespace plumbline::experiments {
 namespace {
@@ -31,53 +33,137 @@ constexpr PaperRow kPaper[kAblationConfigs] = {
 struct RunErrors {
   std::vector<double> ee, base;
   double sim_time = 0.0;
+  double normal_force_sum = 0.0;  // [N] summed over the error samples
 };
+
+constexpr TimeNs kToolStale = 100 * kNsPerMillisecond;   // as the mission runtime (RuntimeParams)
+constexpr TimeNs kDepthStale = 150 * kNsPerMillisecond;
+constexpr double kContactCompression = 0.003;  // [m] the sequencer's contact threshold (SequencerParams)
+constexpr double kContactDistance = 0.005;     // [m] depth distance at contact (rigid rods never compress)
 
 RunErrors run_once(const AblationOptions& o, AblationConfig config, std::uint64_t seed) {
   Scenario s = o.scenario;
   s.seed = seed;
   s.ablation = ablation_switches(config);
+  const bool contact = s.ablation.contact;
+  const bool actuated = s.ablation.actuation;
+  control::NavigationParams nav_params = o.navigation;
+  if (contact && !s.ablation.compliance) nav_params.base.max_vertical_lead = o.rigid_vertical_lead;
+  const rmp::PolicyParams& policies = nav_params.policies;
+
   // The circle is centered 1 m from the start so the robot starts under its first point.
   const Eigen::Vector2d center = s.start.home.head<2>() + Eigen::Vector2d(1.0, 1.0);
   const CircleTrajectory trajectory(center, o.radius, o.max_speed, o.max_accel, o.revolutions);
-  E1ControllerParams cp;
-  cp.contact = s.ablation.contact;
-  cp.compliance = s.ablation.compliance;
-  cp.actuation = s.ablation.actuation;
-  cp.push_force = o.push_force;
-  cp.ee_gain = o.ee_gain;
-  const E1Controller controller(cp, s, trajectory);
-
   MockRobot robot(s);
-  // Start 2 cm below the reference height under the circle's start, at rest (the approach is not E1's).
-  BodyState start;
-  start.p_BI = controller.base_reference_B(0.0) - Eigen::Vector3d(0.0, 0.0, s.ablation.contact ? 0.03 : 0.0);
-  robot.set_base_state(start);
+  // The pen tip in I with unloaded springs, and the base heights of the path.
+  const geometry::RobotExtrinsics& extrinsics = robot.true_extrinsics();  // perfect state, see the header
+  const Eigen::Vector3d p_IT_rest =
+      extrinsics.X_IS * Eigen::Vector3d(0.0, 0.0, policies.spring_loading.unloaded_height);
+  const double contact_z = s.ceiling.height - p_IT_rest.z();
+  const double path_z = !contact ? contact_z - o.free_flight_gap
+                        : s.ablation.compliance ? contact_z + policies.spring_loading.set_point
+                                                : contact_z;
+  const auto base_path_B = [&](const CircleSample& c) {
+    return Eigen::Vector3d(c.p.x() - p_IT_rest.x(), c.p.y() - p_IT_rest.y(), path_z);
+  };
 
-  BaseReference base;
-  WheelSpeedCommand wheels;
-  const TimeNs control_period = from_seconds(1.0 / s.impedance.rate_hz);
+  BodyState start;
+  start.p_BI = base_path_B(trajectory.at(0.0)) - Eigen::Vector3d(0.0, 0.0, contact ? o.approach_gap : 0.0);
+  robot.set_base_state(start);
+  runtime::PerfectStateSource state(robot);
+  control::NavigationCycle navigation(nav_params, extrinsics);
+
+  const TimeNs control_period = nav_params.nominal_period_ns;
   const TimeNs sample_period = from_seconds(1.0 / o.sample_rate);
+  const TimeNs t_tare_end = from_seconds(o.tare_time);
   const TimeNs t_motion = from_seconds(o.settle_time);
   const TimeNs t_end = t_motion + from_seconds(trajectory.duration());
   TimeNs next_control = 0, next_sample = t_motion;
   RunErrors errors;
   drivers::SensorBatch batch;
+  geometry::RigidTransform X_ST;
+  TimeNs tool_t = -1, depth_t = -1;
+  double depth = 0.0, tare = 0.0;
+  int tare_samples = 0;
+  bool in_contact = false;
+  control::NavigationInputs in;
+  in.p_B_station = s.station;
   while (robot.now() < t_end) {
     if (robot.now() >= next_control) {
-      const double t = to_seconds(robot.now() - t_motion);
-      controller.compute(t, robot, base, wheels);
-      robot.apply(base);
-      robot.apply(wheels);
       next_control += control_period;
+      const TimeNs now = robot.now();
+      robot.take_samples(batch);  // every stream runs as always; the state is the truth (motion capture)
+      for (const ToolPoseSample& sample : batch.tool) {
+        if (sample.t_ns >= tool_t) tool_t = sample.t_ns, X_ST = sample.X_ST;
+      }
+      for (const DepthSample& sample : batch.depth) {
+        if (sample.t_ns >= depth_t) depth_t = sample.t_ns, depth = sample.distance;
+      }
+      const bool tool_fresh = tool_t >= 0 && now - tool_t <= kToolStale;
+      const bool depth_fresh = depth_t >= 0 && now - depth_t <= kDepthStale;
+      const double raw_compression = policies.spring_loading.unloaded_height - X_ST.translation().z();
+      if (now < t_tare_end && tool_fresh) {
+        ++tare_samples;
+        tare += (raw_compression - tare) / tare_samples;
+      }
+      const runtime::StateEstimate est = state.estimate(now, X_ST);
+      if (contact && now >= t_tare_end && !in_contact) {
+        const bool compressed = tool_fresh && raw_compression - tare >= kContactCompression;
+        const bool touching =
+            depth_fresh && depth - policies.depth_servoing.platform_offset <= kContactDistance;
+        in_contact = compressed || touching;
+      }
+
+      const CircleSample c = trajectory.at(to_seconds(now - t_motion));
+      const Eigen::Matrix3d R_OB = est.X_BO.rotation().transpose();
+      in.t_ns = now;
+      in.X_OI = est.X_OI;
+      in.v_OI_O = est.v_OI_O;
+      in.w_OI_I = est.w_OI_I;
+      in.X_BO = est.X_BO;
+      in.X_ST = X_ST;
+      in.has_tool_pose = tool_fresh;
+      in.depth = depth;
+      in.has_depth = depth_fresh;
+      in.spring_tare = tare;
+      in.enabled = rmp::kAllPoliciesOff;
+      in.has_base_goal = false;
+      in.v_OI_goal.setZero();
+      in.a_OI_goal.setZero();
+      const auto follow_path = [&](bool with_z) {
+        in.has_base_goal = true;
+        in.base_goal_z = with_z;
+        in.p_OI_goal = est.X_BO.inverse() * base_path_B(c);
+        in.v_OI_goal = R_OB * Eigen::Vector3d(c.v.x(), c.v.y(), 0.0);
+        in.a_OI_goal = R_OB * Eigen::Vector3d(c.a.x(), c.a.y(), 0.0);
+      };
+      if (now < t_tare_end) {
+        in.has_base_goal = true;  // hover at the start while the springs' sag is measured
+        in.base_goal_z = true;
+        in.p_OI_goal = est.X_BO.inverse() * start.p_BI;
+      } else if (!contact) {
+        follow_path(true);
+      } else if (!actuated || !in_contact) {
+        in.enabled[rmp::index_of(rmp::PolicyId::kSpringLoading)] = true;
+        follow_path(false);
+      } else {
+        in.enabled[rmp::index_of(rmp::PolicyId::kSpringLoading)] = true;
+        in.enabled[rmp::index_of(rmp::PolicyId::kEeNavigation)] = true;
+        in.enabled[rmp::index_of(rmp::PolicyId::kEeFollowing)] = true;
+        in.p_BT_target = Eigen::Vector3d(c.p.x(), c.p.y(), s.ceiling.height);
+        in.v_BT_target = c.v;
+        in.a_BT_target = c.a;
+      }
+      const control::NavigationOutput& out = navigation.step(in);
+      robot.apply(out.base);
+      robot.apply(out.wheels);
     }
     robot.step();
-    robot.take_samples(batch);  // the sensors run as always; E1 uses the truth (motion capture)
     if (robot.now() >= next_sample) {
-      const double t = to_seconds(robot.now() - t_motion);
-      const Eigen::Vector2d target = trajectory.at(t).p;
-      errors.ee.push_back((robot.X_BT().translation().head<2>() - target).norm());
-      errors.base.push_back((robot.X_BI().translation() - controller.base_reference_B(t)).norm());
+      const CircleSample c = trajectory.at(to_seconds(robot.now() - t_motion));
+      errors.ee.push_back((robot.X_BT().translation().head<2>() - c.p).norm());
+      errors.base.push_back((robot.X_BI().translation() - base_path_B(c)).norm());
+      errors.normal_force_sum += robot.end_effector().total_normal_force();
       next_sample += sample_period;
     }
   }
@@ -136,8 +222,12 @@ AblationResult run_ablation(const AblationOptions& o) {
   for (int c = 0; c < kAblationConfigs; ++c) {
     const auto config = static_cast<AblationConfig>(c);
     std::vector<double> ee, base;
+    double force_sum = 0.0;
+    long force_samples = 0;
     for (int k = 0; k < o.seeds; ++k) {
       RunErrors r = run_once(o, config, o.first_seed + k);
+      force_sum += r.normal_force_sum;
+      force_samples += static_cast<long>(r.ee.size());
       ee.insert(ee.end(), r.ee.begin(), r.ee.end());
       base.insert(base.end(), r.base.begin(), r.base.end());
       result.sim_time_s += r.sim_time;
@@ -148,6 +238,7 @@ AblationResult run_ablation(const AblationOptions& o) {
                    "), real-time factor " + std::to_string(static_cast<int>(result.sim_time_s / wall)));
       }
     }
+    result.normal_force_n[c] = force_samples > 0 ? force_sum / force_samples : 0.0;
     result.ee[c] = error_statistics(std::move(ee));
     result.base[c] = error_statistics(std::move(base));
   }
@@ -170,16 +261,24 @@ nlohmann::json ablation_to_json(const AblationResult& r, const AblationOptions& 
       paper["base_" + n][key] = kPaper[c].base[i];
     }
   }
+  for (int c = 0; c < kAblationConfigs; ++c) {
+    metrics["normal_force_n"][ablation_key(static_cast<AblationConfig>(c))] = r.normal_force_n[c];
+  }
   nlohmann::json config = {
       {"scenario", o.scenario_file},
-      {"controller", "explicit E1 controller (service/cli/e1_controller.hpp), not the core/rmp policies"},
+      {"controller",
+       "core/control NavigationCycle: spring_loading in contact; ee_navigation on the moving circle and ee_following "
+       "with actuation; the base goal on the base path in free flight and without actuation"},
+      {"policies", "deploy/config/policies.json defaults (core/rmp/policy_params.hpp, core/control/control_params.hpp)"},
       {"radius_m", o.radius},
       {"max_speed_m_s", o.max_speed},
       {"max_accel_m_s2", o.max_accel},
       {"revolutions", o.revolutions},
       {"settle_time_s", o.settle_time},
-      {"push_force_n", o.push_force},
-      {"ee_gain_per_s", o.ee_gain},
+      {"tare_time_s", o.tare_time},
+      {"free_flight_gap_m", o.free_flight_gap},
+      {"rigid_vertical_lead_m", o.rigid_vertical_lead},
+      {"extrinsics", "true (perfect state: the motion capture's body frame, the tool camera calibrated to it)"},
       {"sample_rate_hz", o.sample_rate},
       {"perfect_state", true},
       {"first_seed", o.first_seed},

@@ -10,13 +10,24 @@
 //   actuation           x       x        -           x          1.3 /  7.7
 //   full                x       x        x           x          1.0 / 12.2
 //
-// The trajectory is tracked by a small explicit controller of the experiment (e1_controller.hpp), not
-// by the navigation policies (core/rmp, core/control landed on main only as E1 was finished; wiring E1
-// to them is still to do): the base
-// flies the circle with the impedance reference (pushing 15 N into the ceiling in contact), the driven
-// wheels steer the pen tip onto the circle with a proportional law on its true position.
-// Errors: end-effector = |p_BT - circle| in xy; base = |p_BI - base reference| in xyz; sampled at 100 Hz
-// over the circle (from the start of the motion to its end), pooled over all seeds.
+// The circle is flown through the navigation policies (core/rmp, core/control NavigationCycle at 200 Hz),
+// on the mock robot's true state (PerfectStateSource) and its tool and depth cameras:
+//   free flight      the base goal (an attractor in O) tracks the circle's base path, 5 cm below contact,
+//                    with the path's velocity and acceleration as feed-forward;
+//   no actuation     spring loading presses the platform to the ceiling (z), the base goal tracks the path
+//                    in x and y; the passive end-effector is dragged along (the paper's dummy servos);
+//   actuation        spring loading (z), ee_navigation drives the pen tip along the circle on the wheels
+//                    (moving target: the circle's velocity and acceleration as feed-forward), ee_following
+//                    keeps the base centered under it; no base goal.
+// Perfect state (the paper's motion capture): the true pose, and the true extrinsics (the motion capture's
+// body frame with the tool camera calibrated against it), so that E1 measures the end-effector design and
+// not the mock's few-millimeter offset of the IMU origin from CAD (which E3 and E4 keep).
+// Before the motion: a tare (the springs' sag under the platform's weight, as the mission measures it on
+// the ground) hovering 3 cm below contact, then the approach and loading at the circle's start.
+// Errors: end-effector = |p_BT - circle| in xy; base = |p_BI - base path| in xyz (the circle minus the
+// nominal I-to-tip offset, at the height of contact with the springs at their set point, of bare contact
+// with rigid rods, or 5 cm below in free flight); sampled at 100 Hz over the circle (from the start of the
+// motion to its end), pooled over all seeds.
 
 #include <array>
 #include <cstdint>
@@ -25,6 +36,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/control/control_params.hpp"
 #include "drivers/sim/scenario.hpp"
 
 namespace plumbline::experiments {
@@ -46,9 +58,20 @@ struct AblationOptions {
   double max_speed = 0.05;     ///< [m/s] (paper)
   double max_accel = 0.025;    ///< [m/s^2] (paper)
   double revolutions = 1.0;
-  double settle_time = 4.0;    ///< [s] at the circle's start before the motion (contact made, springs loaded)
-  double push_force = 15.0;    ///< [N] into the ceiling in contact (spring loading: 15 mm on the springs)
-  double ee_gain = 3.0;        ///< [1/s] proportional gain of the wheels on the pen-tip error
+  /// [s] at the circle's start before the motion: tare, contact, springs loaded (spring loading builds
+  /// the 0.5 m reference lead of 15 N in about 6 s, docs/policies.md).
+  double settle_time = 8.0;
+  double tare_time = 0.5;         ///< [s] hovering below contact while the springs' sag is averaged
+  double approach_gap = 0.03;     ///< [m] the base starts this far below its contact height
+  double free_flight_gap = 0.05;  ///< [m] free flight runs this far below the contact height
+  /// The navigation tuning: deploy/config/policies.json's defaults (core/rmp, core/control).
+  control::NavigationParams navigation;
+  /// With rigid rods spring loading sees no compression and would push until the reference's vertical
+  /// lead limit (0.75 m: 38 N measured). This lead bounds the push instead: at 0.20 m the impedance
+  /// stiffness (m Kp = 28 N/m with the platform), the flight controller's saturated integral term (9.3 N)
+  /// and spring loading's feed-forward give 24 N measured, nearer the compliant configurations' 15 N (set
+  /// point 15 mm at 1000 N/m); below about 0.1 m the integral term no longer builds. [m]
+  double rigid_vertical_lead = 0.20;
   double sample_rate = 100.0;  ///< [Hz] error samples
   std::function<void(const std::string&)> progress;  ///< a line per finished run (may be empty)
 };
@@ -63,6 +86,8 @@ struct ErrorStatistics {
 struct AblationResult {
   std::array<ErrorStatistics, kAblationConfigs> ee;    ///< end-effector xy error per configuration
   std::array<ErrorStatistics, kAblationConfigs> base;  ///< base xyz error per configuration
+  /// Mean ceiling normal force over the motion [N] (ground truth), per configuration.
+  std::array<double, kAblationConfigs> normal_force_n{};
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
 };

@@ -1,8 +1,9 @@
-// Experiment E1 at a reduced size (two seeds, one revolution) against the paper's design validation:
-// free flight near the paper's 22.6 mm, compliance without actuation worse than frictionless contact,
+// Experiment E1 at a reduced size (two seeds, one revolution), flown through the navigation policies
+// (NavigationCycle), against the paper's design validation: free flight near the paper's 22.6 mm,
+// contact better than free flight, compliance without actuation worse than frictionless contact,
 // actuation down to a few millimeters, the full system best. NOT asserted, because the mock robot does
-// not reproduce it (docs/mock-robot.md): that contact almost halves the free-flight error; frictionless
-// contact ends up only slightly below free flight. The full run is `plumbline experiment ablation`.
+// not reproduce it (docs/mock-robot.md): that contact almost halves the free-flight error (frictionless
+// contact ends up about 15% below free flight). The full run is `plumbline experiment ablation`.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -19,16 +20,25 @@ TEST(AblationShape, TheMockRobotReproducesThePapersDesignValidation) {
   o.seeds = 2;
   const AblationResult r = run_ablation(o);
   const auto ee = [&](AblationConfig c) { return r.ee[static_cast<int>(c)].mae_mm; };
+  const auto base = [&](AblationConfig c) { return r.base[static_cast<int>(c)].mae_mm; };
   for (int c = 0; c < kAblationConfigs; ++c) {
-    std::printf("%-15s ee %6.2f mm  base %6.2f mm\n", ablation_key(static_cast<AblationConfig>(c)), r.ee[c].mae_mm,
-                r.base[c].mae_mm);
+    std::printf("%-15s ee %6.2f mm  base %6.2f mm  normal force %5.1f N\n", ablation_key(static_cast<AblationConfig>(c)),
+                r.ee[c].mae_mm, r.base[c].mae_mm, r.normal_force_n[c]);
   }
   EXPECT_GT(ee(AblationConfig::kFreeFlight), 15.0);
   EXPECT_LT(ee(AblationConfig::kFreeFlight), 35.0);
-  EXPECT_LT(ee(AblationConfig::kFrictionless), 1.2 * ee(AblationConfig::kFreeFlight));
+  EXPECT_LT(ee(AblationConfig::kFrictionless), 0.95 * ee(AblationConfig::kFreeFlight));
   EXPECT_GT(ee(AblationConfig::kSpringDampers), 1.2 * ee(AblationConfig::kFrictionless));
   EXPECT_LT(ee(AblationConfig::kActuation), 5.0);
   EXPECT_LT(ee(AblationConfig::kFull), ee(AblationConfig::kActuation));
+  // The base: contact steadies it (no height error), compliance lets it move against the held tool.
+  EXPECT_LT(base(AblationConfig::kFrictionless), base(AblationConfig::kFreeFlight));
+  EXPECT_GT(base(AblationConfig::kFull), base(AblationConfig::kActuation));
+  // Contact was made and held: the springs carry the set point's 15 N, the rigid rods the push the
+  // reference's vertical lead allows.
+  EXPECT_EQ(r.normal_force_n[static_cast<int>(AblationConfig::kFreeFlight)], 0.0);
+  EXPECT_NEAR(r.normal_force_n[static_cast<int>(AblationConfig::kFull)], 15.0, 2.0);
+  EXPECT_GT(r.normal_force_n[static_cast<int>(AblationConfig::kActuation)], 10.0);
   EXPECT_GT(r.sim_time_s / r.wall_time_s, 10.0);  // a sanity bound; speed is measured by the benchmark
 }
 
