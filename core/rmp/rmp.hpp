@@ -23,6 +23,9 @@
 //      (M = G G^T), the minimum-norm solution a = G (G^T G)^-2 G^T b, which is exactly M^+ b: zero
 //      acceleration along every direction no policy has a metric in. As b lies in M's range (b = sum
 //      J_i^T A_i f_i), (G^T G)^-1 G^T b is found by one triangular solve with the leading block of R.
+// For N = 3 a full-rank M skips the general code: detail::solve_full_rank_3 factors it as L D L^T with the
+// same pivot order and rank test, in closed form (the navigation cycle's sums are 3-D). RmpAccumulator
+// also tracks two exact special cases as policies are added (one weighted axis; a diagonal M).
 // literal_rmp.hpp keeps the paper's literal form (P-6 then P-7 with explicit pseudo-inverses) as the
 // reference the tests compare this with.
 //
