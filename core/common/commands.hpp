@@ -22,6 +22,9 @@ struct BaseReference {
   Eigen::Vector3d w_OI_I = Eigen::Vector3d::Zero();         ///< reference angular velocity [rad/s], in I
   Eigen::Vector3d a_OI_O = Eigen::Vector3d::Zero();         ///< feed-forward linear acceleration [m/s^2]
   Eigen::Vector3d alpha_OI_I = Eigen::Vector3d::Zero();     ///< feed-forward angular acceleration [rad/s^2]
+  /// False: motors off, the flight controller commands no thrust (the robot rests on its legs) and the
+  /// rest of the reference is ignored; the next reference with true arms it again.
+  bool motors_on = true;
 };
 
 /// Speeds of the three omni-wheels of the end-effector [rad/s], positive rolling the platform

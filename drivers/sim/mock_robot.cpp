@@ -104,7 +104,13 @@ void MockRobot::set_base_state(const BodyState& state) {
   t_last_drift_ = t_;
 }
 
-void MockRobot::apply(const BaseReference& reference) { controller_.set_reference(reference); }
+void MockRobot::apply(const BaseReference& reference) {
+  if (reference.motors_on) {
+    controller_.set_reference(reference);
+  } else {
+    controller_.disarm();
+  }
+}
 
 void MockRobot::apply(const WheelSpeedCommand& command) { ee_.set_wheel_command(command.omega); }
 

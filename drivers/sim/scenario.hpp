@@ -47,7 +47,7 @@ struct RoomParams {
 /// Where the robot is at t = 0.
 struct StartState {
   Eigen::Vector3d home{2.0, 2.0, 0.0};  ///< floor point under the robot in B [m]
-  double yaw = 0.0;                     ///< [rad]
+  double yaw = 2.356194490192345;       ///< [rad] (135 deg: the prism faces the station, as default.json)
   /// Height of I above the floor at t = 0 [m]; below the landing-leg length the robot starts landed.
   double height = 0.0;
 };

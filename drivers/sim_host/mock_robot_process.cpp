@@ -58,9 +58,11 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
   ServiceLossFailsafe::State last_failsafe = failsafe.state();
   while (!stop.load(std::memory_order_relaxed) && (end < 0 || robot.now() < end)) {
     failsafe.step();
+    // Commands and heartbeats first: after this process was descheduled for a while, the heartbeats
+    // that arrived meanwhile count before the service is judged gone.
+    host.pump();
     const bool service_alive = host.service_alive();
     failsafe.update(service_alive);
-    host.pump();
 
     if (service_alive != service_was_alive) {
       spdlog::info("t = {:.3f} s: the service {}", to_seconds(robot.now()), service_alive ? "is connected" : "is gone");
@@ -72,7 +74,12 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
       last_failsafe = failsafe.state();
     }
     for (; marks_logged < robot.marks().size(); ++marks_logged) marks_log.append(robot.marks()[marks_logged]);
+    const std::uint64_t lags = pacer.lag_events();
     pacer.wait_until(robot.now());
+    if (pacer.lag_events() != lags) {
+      spdlog::warn("t = {:.3f} s: {:.0f} ms behind the wall clock (a loaded machine): re-anchored",
+                   to_seconds(robot.now()), 1e3 * pacer.last_lag_seconds());
+    }
   }
 
   MockRobotProcessStats stats;

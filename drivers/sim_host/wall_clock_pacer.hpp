@@ -33,6 +33,7 @@ class WallClockPacer {
     const auto now = Clock::now();
     if (now > due + max_lag_) {
       ++lag_events_;
+      last_lag_ = std::chrono::duration<double>(now - due).count();
       anchor_wall_ = now;
       anchor_sim_ = t_ns;
       return;
@@ -42,6 +43,8 @@ class WallClockPacer {
 
   double speed() const { return speed_; }
   std::uint64_t lag_events() const { return lag_events_; }
+  /// How far behind the wall clock the robot was at the last lag event [s].
+  double last_lag_seconds() const { return last_lag_; }
 
  private:
   Clock::time_point wall_at(TimeNs t_ns) const {
@@ -54,6 +57,7 @@ class WallClockPacer {
   Clock::time_point anchor_wall_ = Clock::now();
   TimeNs anchor_sim_ = 0;
   std::uint64_t lag_events_ = 0;
+  double last_lag_ = 0.0;
 };
 
 }  // namespace plumbline::drivers::sim_host

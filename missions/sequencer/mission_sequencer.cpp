@@ -208,7 +208,8 @@ bool MissionSequencer::check_failsafes(const SequencerInputs& in) {
   }
   if (!in.estimator_ok && phase_ != Phase::kLand) {
     fault_ = Fault::kNone;
-    enter(Phase::kLand, t, "estimator diverged: landing");
+    enter(Phase::kLand, t, std::string("estimator unhealthy (") +
+                               (in.estimator_problem ? in.estimator_problem : "diverged") + "): landing");
     return true;
   }
   if (in.operator_link_ok) {

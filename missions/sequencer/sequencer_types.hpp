@@ -86,6 +86,8 @@ struct SequencerInputs {
   TimeNs vio_age_ns = 0;      ///< age of the newest VIO measurement
   bool sensors_ok = true;     ///< every sensor at its nominal rate (PREFLIGHT)
   bool estimator_ok = true;   ///< estimator converged and not diverged
+  /// Why the estimator is not ok, for the transition's reason (a static string; null: unknown).
+  const char* estimator_problem = nullptr;
   /// The global graph has aligned O with B (X_BO is known, not a guess). Takeoff and the first transit
   /// start on the guess (the climb alone leaves the yaw unobservable; the transit's horizontal motion
   /// aligns it); a point is approached (DEPTH_SERVO) only once aligned.

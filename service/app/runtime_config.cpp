@@ -46,6 +46,8 @@ RuntimeConfig runtime_config_from_json(const nlohmann::json& json, const std::st
     if (f.has("policies_config")) c.policies_file = relative_to(file, f.string("policies_config"));
     if (f.has("estimator_config")) c.estimator_file = relative_to(file, f.string("estimator_config"));
     c.p_B_station = f.vector3("station", c.p_B_station);
+    c.placement_yaw = f.number("placement_yaw_deg", c.placement_yaw * 180.0 / M_PI) * M_PI / 180.0;
+    if (!std::isfinite(c.placement_yaw)) f.fail("placement_yaw_deg", "must be a finite angle");
     c.publish_rate_hz = f.number("publish_rate_hz", c.publish_rate_hz);
     if (!(c.publish_rate_hz > 0.0) || c.publish_rate_hz > 200.0) f.fail("publish_rate_hz", "must be in (0, 200]");
   }

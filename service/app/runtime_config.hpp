@@ -6,6 +6,7 @@
 // names are relative to the configuration file's directory. Documented in docs/api.md.
 
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include <Eigen/Core>
@@ -29,6 +30,10 @@ struct RuntimeConfig {
   std::string policies_file = "policies.json";    ///< navigation (config/policies_config.hpp)
   std::string estimator_file = "estimator.json";  ///< estimator (config/estimator_config.hpp)
   Eigen::Vector3d p_B_station{1.0, 1.0, 1.6};     ///< total station's optical center in B [m]
+  /// The heading in B the operator places the robot at before takeoff [rad] (the default scenario's
+  /// 135 deg: the prism faces the station). Until the global graph has aligned O with B (it needs
+  /// horizontal motion), the estimate's X_BO is built from it and the first prism measurement.
+  double placement_yaw = 135.0 * M_PI / 180.0;
   double publish_rate_hz = 50.0;                  ///< status and telemetry into the stream hub (SPEC 8's max)
   /// kHold pauses the mission (it stays resumable; the robot's own failsafe lands it once the service
   /// is gone); kLand lands it and waits up to land_timeout.

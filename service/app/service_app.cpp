@@ -16,7 +16,7 @@
 #include "service/api/service_config.hpp"
 #include "service/app/control_loop.hpp"
 #include "service/app/runtime_config.hpp"
-#include "service/runtime/estimator_state_source.hpp"
+#include "service/runtime/threaded_estimator_source.hpp"
 #include "service/store/store.hpp"
 
 namespace plumbline::service {
@@ -50,7 +50,10 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
   link_params.step_timeout = runtime_config.robot_link.step_timeout;
   drivers::dds::DdsRobotLink link(link_params);
 
-  runtime::EstimatorStateSource state(estimator_params, params.runtime.extrinsics);
+  // The estimator's solves run on their own thread; the control thread carries the newest published
+  // state by the IMU and never waits for a solve.
+  runtime::ThreadedEstimatorSource state(estimator_params, params.runtime.extrinsics);
+  state.set_heading_guess(runtime_config.placement_yaw);
   StreamHub hub;
   ControlLoop loop(params, link, [&link] { return link.robot_alive(); }, state, *store, hub);
   Server server(config, *store, hub, &loop);
@@ -82,6 +85,8 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
   const LoopSummary s = loop.loop_summary();
   spdlog::info("control loop: {} cycles, period p50 {:.3f} ms, jitter p99 {:.3f} ms, cycle p99 {:.3f} ms", s.cycles,
                s.period_p50_ms, s.jitter_p99_ms, s.cycle_p99_ms);
+  const runtime::SolverStats solver = state.stats();
+  spdlog::info("estimator thread: {} batches, {:.1f} s busy", solver.batches, solver.busy_seconds);
   store.reset();
   spdlog::info("stopped; database closed");
   return 0;

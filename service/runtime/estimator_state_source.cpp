@@ -35,6 +35,7 @@ StateEstimate EstimatorStateSource::estimate(TimeNs, const geometry::RigidTransf
   s.initialized = estimator_.initialized() && estimator_.X_BO().has_value();
   if (!estimator_.initialized()) {
     s.healthy = false;
+    s.problem = "not initialized";
     s.sigma_p_BT_xy = s.sigma_yaw_BO = M_PI;
     return s;
   }
@@ -63,9 +64,14 @@ StateEstimate EstimatorStateSource::estimate(TimeNs, const geometry::RigidTransf
     origin_ = nav.X_OI.translation();
     have_origin_ = true;
   }
-  const bool finite = nav.X_OI.translation().allFinite() && nav.v_OI_O.allFinite();
-  s.healthy = finite && nav.v_OI_O.norm() < limits_.max_speed &&
-              (nav.X_OI.translation() - origin_).norm() < limits_.max_excursion;
+  if (!nav.X_OI.translation().allFinite() || !nav.v_OI_O.allFinite()) {
+    s.problem = "not finite";
+  } else if (!(nav.v_OI_O.norm() < limits_.max_speed)) {
+    s.problem = "diverged: speed beyond the limit";
+  } else if (!((nav.X_OI.translation() - origin_).norm() < limits_.max_excursion)) {
+    s.problem = "diverged: position beyond the excursion limit";
+  }
+  s.healthy = s.problem == nullptr;
   return s;
 }
 

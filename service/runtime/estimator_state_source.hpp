@@ -4,9 +4,9 @@
 // 1-sigma of the pen tip and of the global yaw for the sequencer's marking gate.
 //
 // Lock-step use (plumbline mission, experiments): add() runs the optimizations that are due at the
-// newest IMU stamp (Estimator::step), so results are deterministic for a seed. The service's control
-// thread uses the same class; the solves then take their time inside add() on that thread, which is
-// what the estimator's keyframe mode is sized for (docs/estimator.md).
+// newest IMU stamp (Estimator::step), so results are deterministic for a seed. The
+// service runs this class on its solver thread behind ThreadedEstimatorSource
+// (threaded_estimator_source.hpp), so the control thread never waits for a solve.
 
 #include <optional>
 
@@ -31,6 +31,11 @@ class EstimatorStateSource final : public StateSource {
   StateEstimate estimate(TimeNs t_ns, const geometry::RigidTransform& X_ST) override;
 
   const estimation::Estimator& estimator() const { return estimator_; }
+  /// X_OI, v_OI_O and biases at the newest IMU stamp; none before the local smoother is initialized.
+  std::optional<estimation::NavState> nav_state() const {
+    if (!estimator_.initialized()) return std::nullopt;
+    return estimator_.latest();
+  }
   /// The guessed X_BO of the paper's method (used when the closed-form initialization is off).
   void set_initial_X_BO(const geometry::RigidTransform& X_BO) {
     estimator_.set_initial_X_BO(X_BO);

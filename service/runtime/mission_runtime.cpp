@@ -96,6 +96,7 @@ const CycleRecord& MissionRuntime::cycle() {
   in.vio_age_ns = age(t, vio_t_);
   in.sensors_ok = imu_t_ >= 0 && age(t, imu_t_) < 50 * kNsPerMillisecond && prism_t_ >= 0 && vio_t_ >= 0;
   in.estimator_ok = est.healthy;
+  in.estimator_problem = est.problem;
   in.global_aligned = est.initialized;
   in.robot_link_ok = robot_link_ok_;
   in.operator_link_ok = operator_link_ok_;
@@ -146,11 +147,12 @@ const CycleRecord& MissionRuntime::cycle() {
     robot_.apply(nav_out.base);
     robot_.apply(nav_out.wheels);
   } else {
-    // Motors off: hold the reference at the state, wheels still.
-    BaseReference hold;
-    hold.t_ns = t;
-    hold.X_OI = est.X_OI;
-    robot_.apply(hold);
+    // Motors off: no thrust (the robot rests on its legs), wheels still.
+    BaseReference off;
+    off.t_ns = t;
+    off.X_OI = est.X_OI;
+    off.motors_on = false;
+    robot_.apply(off);
     robot_.apply(WheelSpeedCommand{t, {0.0, 0.0, 0.0}});
     navigation_.reset_base_reference(est.X_OI, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   }

@@ -21,6 +21,8 @@ struct StateEstimate {
   double sigma_yaw_BO = 0.0;                         ///< 1-sigma of the global yaw [rad]
   Eigen::Matrix2d cov_p_BT_xy = Eigen::Matrix2d::Zero();
   bool healthy = true;       ///< converged and not diverged
+  /// Why not healthy, for the operator (a static string; null when healthy).
+  const char* problem = nullptr;
   bool initialized = true;   ///< a global alignment exists (X_BO meaningful)
 };
 

@@ -24,6 +24,7 @@ TEST(ScenarioConfig, DefaultFileIsTheDefaultScenario) {
   EXPECT_TRUE(s.ceiling.waves.empty());
   EXPECT_EQ(s.station, Eigen::Vector3d(1.0, 1.0, 1.6));
   EXPECT_EQ(s.start.home, Eigen::Vector3d(2.0, 2.0, 0.0));
+  EXPECT_NEAR(s.start.yaw, d.start.yaw, 1e-15);
   // Every physics and sensor value the code defaults to is the file's value.
   EXPECT_EQ(s.base.mass, d.base.mass);
   EXPECT_EQ(s.base.inertia_diag, d.base.inertia_diag);

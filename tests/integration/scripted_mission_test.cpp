@@ -19,8 +19,8 @@ const char* kPlanCsv =
     "P2,2.200,2.600,3.000,second (skipped)\n"
     "P3,2.400,2.600,3.000,third\n";
 
-// The service runs the estimator on its control thread; on this 2-core machine it keeps up with about 5x
-// real time, so the robot runs at 4x.
+// The robot runs at twice real time to keep the test short (PLUMBLINE_TEST_SPEED overrides it); the
+// service's estimator solves on its own thread and keeps up well beyond that.
 const double kSpeed = [] {
   const char* s = std::getenv("PLUMBLINE_TEST_SPEED");
   return s ? std::atof(s) : 2.0;
@@ -44,11 +44,16 @@ std::map<std::string, std::string> verdicts(const std::string& csv) {
   return out;
 }
 
-// Disabled until the mission runtime marks reliably with the estimator in the loop (points still fail at
-// contact, "no contact" / "contact lost", and the estimator can diverge in flight: service/runtime's open
-// work). The flow itself is covered by service_stack_test.cpp. Run it with
-//   build/tests/service_stack_tests --gtest_also_run_disabled_tests --gtest_filter=*ScriptedMission*
-TEST(ScriptedMission, DISABLED_UploadStartPauseResumeSkipFinishAndReport) {
+// The phase events so far, with their reasons, one per line.
+std::string phases_flown(const ScriptedClient& client) {
+  std::string out;
+  for (const auto& e : client.events()) {
+    if (e["kind"] == "phase") out += std::string(e["to"]) + " (" + e.value("reason", "") + ")\n";
+  }
+  return out;
+}
+
+TEST(ScriptedMission, UploadStartPauseResumeSkipFinishAndReport) {
   ServiceStack stack(kSpeed);
   stack.start_robot();
   const unsigned short port = stack.start_service();
@@ -62,9 +67,10 @@ TEST(ScriptedMission, DISABLED_UploadStartPauseResumeSkipFinishAndReport) {
 
   // The operator flies it.
   ScriptedClient op(port, kOperatorToken);
-  ASSERT_EQ(op.request({{"op", "subscribe"}, {"streams", {"status", "events"}}, {"rate_hz", 50}})["ok"], true);
-  // The estimator aligns with the total station on the ground first (the dashboard shows it).
-  op.wait_for([](const auto& m) { return m.value("op", "") == "status" && m["estimator"]["initialized"] == true; },
+  ASSERT_EQ(op.request({{"op", "subscribe"}, {"streams", {"status", "events", "telemetry"}}, {"rate_hz", 20}})["ok"], true);
+  // The robot stands still: the local estimator runs (healthy); the alignment with the total station
+  // (initialized) needs horizontal motion and comes in flight.
+  op.wait_for([](const auto& m) { return m.value("op", "") == "status" && m["estimator"]["healthy"] == true; },
               std::chrono::seconds(30));
   const auto started = op.request({{"op", "mission.start"}, {"plan_id", plan_id}});
   ASSERT_EQ(started["ok"], true) << started.dump() << stack.logs();
@@ -90,7 +96,7 @@ TEST(ScriptedMission, DISABLED_UploadStartPauseResumeSkipFinishAndReport) {
     op.wait_for([](const auto& m) { return m.value("op", "") == "event" && m.value("kind", "") == "mission"; },
                 std::chrono::seconds(90));
   } catch (const std::exception& e) {
-    FAIL() << e.what() << "\n" << stack.logs();
+    FAIL() << e.what() << "\nphases flown:\n" << phases_flown(op) << stack.logs();
   }
 
   // Every phase of SPEC 5 went by, as events in order.
@@ -98,6 +104,7 @@ TEST(ScriptedMission, DISABLED_UploadStartPauseResumeSkipFinishAndReport) {
   for (const auto& e : op.events()) {
     if (e["kind"] == "phase") phases.push_back(e["to"]);
   }
+  SCOPED_TRACE("phases flown:\n" + phases_flown(op));
   for (const char* p : {"PREFLIGHT", "TAKEOFF", "TRANSIT", "DEPTH_SERVO", "SPRING_LOAD", "NAVIGATE", "MARK", "RETRACT",
                         "RETURN", "LAND", "DONE", "PAUSED"}) {
     EXPECT_NE(std::find(phases.begin(), phases.end(), p), phases.end()) << p;

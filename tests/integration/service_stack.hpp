@@ -164,7 +164,11 @@ class ScriptedClient {
     if (left.count() <= 0) throw std::runtime_error("timed out; last status " + last_status_.dump());
     nlohmann::json m = ws_.read(left);
     const std::string op = m.value("op", "");
-    if (std::getenv("PLUMBLINE_TRACE_WS")) std::printf("%s\n", m.dump().substr(0, 160).c_str());
+    if (const char* trace = std::getenv("PLUMBLINE_TRACE_WS")) {
+      // "full": whole messages; anything else: their first 160 characters.
+      const std::string text = m.dump();
+      std::printf("%s\n", std::string(trace) == "full" ? text.c_str() : text.substr(0, 160).c_str());
+    }
     if (op == "event") events_.push_back(m);
     if (op == "status") last_status_ = m;
     return m;

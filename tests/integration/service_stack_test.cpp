@@ -60,7 +60,7 @@ TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMiss
   auto op = operator_client(port);
   std::int64_t mission_id = 0;
   try {
-    op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+    op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["healthy"] == true; }); }, kMinute);
     const auto started = op->request({{"op", "mission.start"}, {"plan_id", plan_id}});
     ASSERT_EQ(started["ok"], true) << started.dump();
     mission_id = started["mission_id"];
@@ -96,8 +96,8 @@ TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMiss
 
   auto op2 = operator_client(port2);
   try {
-    // A new service's estimator aligns again on the ground before the resumed flight.
-    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+    // A new service's estimator starts again (healthy) before the resumed flight.
+    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["healthy"] == true; }); }, kMinute);
     const auto resumed = op2->request({{"op", "mission.resume"}, {"mission_id", mission_id}});
     ASSERT_EQ(resumed["ok"], true) << resumed.dump() << stack.logs();
     // The resumed flight heads for P2 (or ends by itself, when the runtime lands it on a fault); then
@@ -139,7 +139,7 @@ TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
   {
     auto op = operator_client(port);
     try {
-      op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+      op->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["healthy"] == true; }); }, kMinute);
       const auto started = op->request({{"op", "mission.start"}, {"plan_id", plan_id}});
       ASSERT_EQ(started["ok"], true) << started.dump();
       mission_id = started["mission_id"];
@@ -166,8 +166,8 @@ TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
 
   auto op2 = operator_client(port2);
   try {
-    // The robot landed on its own failsafe; the estimator aligns again before the resumed flight.
-    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["initialized"] == true; }); }, kMinute);
+    // The robot landed on its own failsafe; the new estimator starts (healthy) before the resumed flight.
+    op2->wait_for([](const auto& m) { return status_where(m, [](const auto& s) { return s["estimator"]["healthy"] == true; }); }, kMinute);
     const auto resumed = op2->request({{"op", "mission.resume"}});
     ASSERT_EQ(resumed["ok"], true) << resumed.dump();
     // Until the resumed flight takes up P2 or ends by itself; a flight that does neither within the

@@ -10,6 +10,7 @@ namespace plumbline::drivers::sim::testing {
 inline Scenario quiet_scenario(double height = 1.5, bool disturbances = false) {
   Scenario s;
   s.start.height = height;
+  s.start.yaw = 0.0;  // the sim's tests fly at yaw 0 (reference_in_building's default)
   if (!disturbances) {
     s.disturbance.force_sigma = 0.0;
     s.disturbance.torque_sigma = 0.0;
