@@ -99,8 +99,14 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
  private:
   struct Slot {
     SharedText latest;
+    Clock::time_point arrived{};  // when `latest` came from the publisher
     Clock::time_point next_due{};
   };
+  /// Status and telemetry go out fresh: when a client's period is due, the message held since before
+  /// then (up to one publisher period old) waits for the next one, which is sent the moment it arrives;
+  /// held longer than kStaleGrace past the due time (the publisher quiet), it goes as it is.
+  static constexpr Clock::duration kFresh = std::chrono::milliseconds(2);
+  static constexpr Clock::duration kStaleGrace = std::chrono::milliseconds(30);
 
   void drain_inbox() {
     SharedText status;
@@ -210,10 +216,16 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
     if (closing_ || !text) return;
     switch (kind) {
       case StreamKind::kStatus:
-        if (client_.streams.status) replace(status_.latest, text);
+        if (client_.streams.status) {
+          replace(status_.latest, text);
+          status_.arrived = Clock::now();
+        }
         break;
       case StreamKind::kTelemetry:
-        if (client_.streams.telemetry) replace(telemetry_.latest, text);
+        if (client_.streams.telemetry) {
+          replace(telemetry_.latest, text);
+          telemetry_.arrived = Clock::now();
+        }
         break;
       case StreamKind::kEvents:
         if (!client_.streams.events) return;
@@ -245,14 +257,16 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
       std::optional<Clock::time_point> wake;
       for (Slot* slot : {&status_, &telemetry_}) {
         if (!slot->latest) continue;
-        if (now >= slot->next_due) {
+        const bool fresh = slot->arrived + kFresh >= slot->next_due;
+        if (now >= slot->next_due && (fresh || now >= slot->next_due + kStaleGrace)) {
           next = std::move(slot->latest);
           slot->latest = nullptr;
           // Keep the cadence, but never burst to catch up after a quiet spell.
           slot->next_due = std::max(slot->next_due + period, now);
           break;
         }
-        if (!wake || slot->next_due < *wake) wake = slot->next_due;
+        const Clock::time_point when = now < slot->next_due ? slot->next_due : slot->next_due + kStaleGrace;
+        if (!wake || when < *wake) wake = when;
       }
       if (!next) {
         if (wake) arm_stream_timer(*wake);

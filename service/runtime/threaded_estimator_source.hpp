@@ -41,9 +41,10 @@ struct ThreadedEstimatorParams {
   /// unhealthy [ns]: 1 s, thirty local periods (a local solve takes a few ms in keyframe mode); the IMU
   /// alone carries the state that long to a few millimeters.
   TimeNs max_lag_ns = 1'000'000'000;
-  /// Niceness added to the solver thread (Linux; 0: none), so that on a loaded machine the scheduler
-  /// prefers the control thread.
-  int solver_nice = 5;
+  /// Niceness added to the solver thread (Linux; 0: none). 0 by default: on a machine loaded by other
+  /// processes a niced solver starves (at +5 it fell seconds behind while compilers ran), and the control
+  /// thread, which sleeps between cycles, is scheduled promptly without it.
+  int solver_nice = 0;
   /// Samples per stream reserved for the staging batch and the inbox (1 s of IMU).
   std::size_t reserve_samples = 256;
 };
