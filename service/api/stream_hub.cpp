@@ -6,14 +6,14 @@
 
 namespace plumbline::service {
 
-void StreamHub::publish_status(nlohmann::json status) {
+void StreamHub::publish_status(nlohmann::json status, bool urgent) {
   status["op"] = "status";
   auto text = std::make_shared<const std::string>(dump_json(status));
   {
     std::lock_guard lock(mutex_);
     latest_status_ = text;
   }
-  fan_out(StreamKind::kStatus, text);
+  fan_out(StreamKind::kStatus, text, urgent);
 }
 
 void StreamHub::publish_telemetry(nlohmann::json telemetry) {
@@ -70,7 +70,7 @@ std::int64_t StreamHub::events_published() const {
   return event_seq_;
 }
 
-void StreamHub::fan_out(StreamKind kind, const SharedText& text) {
+void StreamHub::fan_out(StreamKind kind, const SharedText& text, bool urgent) {
   std::vector<std::shared_ptr<StreamSubscriber>> targets;
   {
     std::lock_guard lock(mutex_);
@@ -79,7 +79,7 @@ void StreamHub::fan_out(StreamKind kind, const SharedText& text) {
       if (auto s = w.lock()) targets.push_back(std::move(s));
     }
   }
-  for (const auto& s : targets) s->deliver(kind, text);
+  for (const auto& s : targets) s->deliver(kind, text, urgent);
 }
 
 }  // namespace plumbline::service

@@ -26,15 +26,16 @@ using SharedText = std::shared_ptr<const std::string>;
 class StreamSubscriber {
  public:
   virtual ~StreamSubscriber() = default;
-  /// Called on the publisher's thread: must hand off and return at once.
-  virtual void deliver(StreamKind kind, const SharedText& text) = 0;
+  /// Called on the publisher's thread: must hand off and return at once. `urgent`: a status that
+  /// reports a change (a phase, a mark), to go out at once whatever the subscriber's rate.
+  virtual void deliver(StreamKind kind, const SharedText& text, bool urgent) = 0;
 };
 
 class StreamHub {
  public:
   /// {"op": "status", "phase", "mission_id", "target", "progress", "estimator", "sensors"} (SPEC 8);
   /// the hub sets "op".
-  void publish_status(nlohmann::json status);
+  void publish_status(nlohmann::json status, bool urgent = false);
   /// {"op": "telemetry", "t", "policies": [{"name", "enabled", "metric", "accel"}], "tool_error_mm", ...}.
   void publish_telemetry(nlohmann::json telemetry);
   /// {"op": "event", "kind", ...}; the hub sets "op" and "seq".
@@ -50,7 +51,7 @@ class StreamHub {
   std::int64_t events_published() const;
 
  private:
-  void fan_out(StreamKind kind, const SharedText& text);
+  void fan_out(StreamKind kind, const SharedText& text, bool urgent = false);
 
   mutable std::mutex mutex_;
   std::vector<std::weak_ptr<StreamSubscriber>> subscribers_;

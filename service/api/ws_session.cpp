@@ -78,13 +78,14 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
   // Status and telemetry are latest-only already in the hand-off from the publisher's thread: at most
   // one drain is posted at a time, so a publisher faster than this session's strand queues nothing.
   // Events are posted one by one (never dropped) and bounded on the strand by max_queued_events.
-  void deliver(StreamKind kind, const SharedText& text) override {
+  void deliver(StreamKind kind, const SharedText& text, bool urgent) override {
     if (kind == StreamKind::kEvents) {
       net::post(ws_.get_executor(), [self = shared_from_this(), text] { self->on_deliver(StreamKind::kEvents, text); });
       return;
     }
     std::lock_guard lock(inbox_mutex_);
     (kind == StreamKind::kStatus ? inbox_status_ : inbox_telemetry_) = text;
+    if (kind == StreamKind::kStatus) inbox_status_urgent_ = inbox_status_urgent_ || urgent;
     if (inbox_posted_) return;
     inbox_posted_ = true;
     net::post(ws_.get_executor(), [self = shared_from_this()] { self->drain_inbox(); });
@@ -101,6 +102,7 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
     SharedText latest;
     Clock::time_point arrived{};  // when `latest` came from the publisher
     Clock::time_point next_due{};
+    bool urgent = false;  // a change: goes out at once, whatever the rate
   };
   /// Status and telemetry go out fresh: when a client's period is due, the message held since before
   /// then (up to one publisher period old) waits for the next one, which is sent the moment it arrives;
@@ -111,15 +113,18 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
   void drain_inbox() {
     SharedText status;
     SharedText telemetry;
+    bool urgent = false;
     {
       std::lock_guard lock(inbox_mutex_);
+      urgent = inbox_status_urgent_;
+      inbox_status_urgent_ = false;
       status = std::move(inbox_status_);
       telemetry = std::move(inbox_telemetry_);
       inbox_status_ = nullptr;
       inbox_telemetry_ = nullptr;
       inbox_posted_ = false;
     }
-    if (status) on_deliver(StreamKind::kStatus, status);
+    if (status) on_deliver(StreamKind::kStatus, status, urgent);
     if (telemetry) on_deliver(StreamKind::kTelemetry, telemetry);
   }
 
@@ -212,13 +217,14 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
     maybe_write();
   }
 
-  void on_deliver(StreamKind kind, const SharedText& text) {
+  void on_deliver(StreamKind kind, const SharedText& text, bool urgent = false) {
     if (closing_ || !text) return;
     switch (kind) {
       case StreamKind::kStatus:
         if (client_.streams.status) {
           replace(status_.latest, text);
           status_.arrived = Clock::now();
+          status_.urgent = status_.urgent || urgent;
         }
         break;
       case StreamKind::kTelemetry:
@@ -258,9 +264,10 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
       for (Slot* slot : {&status_, &telemetry_}) {
         if (!slot->latest) continue;
         const bool fresh = slot->arrived + kFresh >= slot->next_due;
-        if (now >= slot->next_due && (fresh || now >= slot->next_due + kStaleGrace)) {
+        if (slot->urgent || (now >= slot->next_due && (fresh || now >= slot->next_due + kStaleGrace))) {
           next = std::move(slot->latest);
           slot->latest = nullptr;
+          slot->urgent = false;
           // Keep the cadence, but never burst to catch up after a quiet spell.
           slot->next_due = std::max(slot->next_due + period, now);
           break;
@@ -334,6 +341,7 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
   net::steady_timer close_timer_;
   std::mutex inbox_mutex_;
   SharedText inbox_status_;
+  bool inbox_status_urgent_ = false;
   SharedText inbox_telemetry_;
   bool inbox_posted_ = false;
 };

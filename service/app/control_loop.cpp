@@ -264,7 +264,7 @@ void ControlLoop::publisher_main() {
     // The status first (a PAUSED must not wait for a disk sync), then the writes and their events.
     const auto now = Clock::now();
     if (urgent || now >= next_publish) {
-      publish_streams();
+      publish_streams(urgent);
       if (now >= next_publish) next_publish = std::max(next_publish + period, now);
     }
     write_out(items);
@@ -322,7 +322,7 @@ void ControlLoop::write_out(std::vector<OutboxItem>& items) {
   for (nlohmann::json& e : events) hub_.publish_event(std::move(e));
 }
 
-void ControlLoop::publish_streams() {
+void ControlLoop::publish_streams(bool urgent) {
   ControlSnapshot s;
   std::shared_ptr<const std::vector<std::string>> ids;
   {
@@ -335,7 +335,7 @@ void ControlLoop::publish_streams() {
     loop_summary_ = stats_.summary();
     next_summary_ = now + std::chrono::seconds(1);
   }
-  hub_.publish_status(status_message(s, ids ? *ids : std::vector<std::string>{}, last_reason_, loop_summary_));
+  hub_.publish_status(status_message(s, ids ? *ids : std::vector<std::string>{}, last_reason_, loop_summary_), urgent);
   if (s.cycle > 0) hub_.publish_telemetry(telemetry_message(s));
 }
 

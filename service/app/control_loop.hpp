@@ -133,7 +133,8 @@ class ControlLoop final : public MissionControl {
   // Publisher thread.
   void publisher_main();
   void write_out(std::vector<OutboxItem>& items);
-  void publish_streams();
+  /// `urgent`: the status reports a change and goes to every client at once, whatever its rate.
+  void publish_streams(bool urgent = false);
 
   // I/O side.
   missions::CommandResult submit(RequestWhat what);

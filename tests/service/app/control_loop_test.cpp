@@ -55,7 +55,7 @@ class SteppedMockRobot final : public drivers::RobotInterface {
 /// Records every event the hub publishes.
 class EventLog final : public StreamSubscriber {
  public:
-  void deliver(StreamKind kind, const SharedText& text) override {
+  void deliver(StreamKind kind, const SharedText& text, bool) override {
     std::lock_guard lock(mutex_);
     if (kind == StreamKind::kEvents) events_.push_back(nlohmann::json::parse(*text));
     if (kind == StreamKind::kStatus) last_status_ = nlohmann::json::parse(*text);
