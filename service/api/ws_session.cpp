@@ -268,8 +268,8 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
           next = std::move(slot->latest);
           slot->latest = nullptr;
           slot->urgent = false;
-          // Keep the cadence, but never burst to catch up after a quiet spell.
-          slot->next_due = std::max(slot->next_due + period, now);
+          // Keep the cadence, but never burst to catch up after a quiet spell (or the first message).
+          slot->next_due = slot->next_due + period < now ? now + period : slot->next_due + period;
           break;
         }
         const Clock::time_point when = now < slot->next_due ? slot->next_due : slot->next_due + kStaleGrace;

@@ -237,6 +237,22 @@ TEST_F(WsApiTest, EventsArriveAllAndInOrder) {
   EXPECT_EQ(server_->stats().closed_behind, 0);
 }
 
+// A status that reports a change (the control loop marks a phase change urgent) does not wait for the
+// client's period: at 1 Hz, the urgent status comes right after the first, the ordinary one in between is
+// replaced by it.
+TEST_F(WsApiTest, AnUrgentStatusGoesOutAtOnceWhateverTheRate) {
+  auto c = authenticated(kViewerToken);
+  ASSERT_EQ(c->request({{"op", "subscribe"}, {"id", 2}, {"streams", {"status"}}, {"rate_hz", 1}})["ok"], true);
+  hub_.publish_status({{"phase", "TRANSIT"}, {"n", 1}});
+  EXPECT_EQ(c->read(2s)["n"], 1);  // the first goes at once (nothing sent yet)
+  hub_.publish_status({{"phase", "TRANSIT"}, {"n", 2}});  // waits for the 1 s period...
+  std::this_thread::sleep_for(50ms);
+  hub_.publish_status({{"phase", "PAUSED"}, {"n", 3}}, true);  // ...and is replaced by the urgent one
+  const json m = c->read(300ms);  // well inside the period (an ordinary status would come after 1 s)
+  EXPECT_EQ(m["n"], 3);
+  EXPECT_EQ(m["phase"], "PAUSED");
+}
+
 TEST_F(WsApiTest, StatusIsLatestOnlyAtTheClientsRate) {
   auto c = authenticated(kViewerToken);
   ASSERT_EQ(c->request({{"op", "subscribe"}, {"id", 2}, {"streams", {"status"}}, {"rate_hz", 5}})["ok"], true);
