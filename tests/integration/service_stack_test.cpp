@@ -4,15 +4,16 @@
 // again nor marks one twice.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
+#include <ostream>
 
 #include "tests/integration/service_stack.hpp"
 
 namespace plumbline::integration {
 namespace {
 
-// The service runs the estimator on its control thread; on a loaded 2-core machine it keeps its 200 Hz
-// at about twice real time, so the robot runs at 2x (PLUMBLINE_TEST_SPEED overrides).
+// The robot runs at twice real time to keep the tests short (PLUMBLINE_TEST_SPEED overrides).
 double speed() {
   const char* s = std::getenv("PLUMBLINE_TEST_SPEED");
   return s ? std::atof(s) : 2.0;
@@ -129,7 +130,24 @@ TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMiss
   EXPECT_EQ(stack.stop_robot(), 0) << stack.logs();
 }
 
-TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
+// Where in the mission the service is killed: the stream message after which kill -9 comes.
+struct KillPoint {
+  const char* name;
+  std::function<bool(const nlohmann::json&)> after;
+};
+
+std::ostream& operator<<(std::ostream& os, const KillPoint& k) { return os << k.name; }
+
+bool is_event(const nlohmann::json& m, const char* kind) {
+  return m.value("op", "") == "event" && m.value("kind", "") == kind;
+}
+
+class KillNine : public ::testing::TestWithParam<KillPoint> {};
+
+// kill -9 of the service at a kill point, a restart on the same data directory, mission.resume: the
+// mission is interrupted and resumable, every mark the pen made before the kill is stored, a point
+// stored MARKED (or FAILED) is never visited again, and no point is ever marked twice.
+TEST_P(KillNine, ThenResumeNeverLosesNorRepeatsAMark) {
   ServiceStack stack(speed());
   stack.start_robot();
   const unsigned short port = stack.start_service();
@@ -143,11 +161,7 @@ TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
       const auto started = op->request({{"op", "mission.start"}, {"plan_id", plan_id}});
       ASSERT_EQ(started["ok"], true) << started.dump();
       mission_id = started["mission_id"];
-      // Kill it once the first point is done with (marked or failed): the robot is between points.
-      op->wait_for([](const auto& m) {
-        return m.value("op", "") == "event" && m.value("kind", "") == "target" && m["target_id"] == "P1" &&
-               m["status"] != "ACTIVE";
-      }, std::chrono::seconds(90));
+      op->wait_for(GetParam().after, std::chrono::seconds(90));
     } catch (const std::exception& e) {
       FAIL() << e.what() << "\n" << stack.logs();
     }
@@ -157,12 +171,14 @@ TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
 
   const unsigned short port2 = stack.start_service();
   ASSERT_NE(port2, 0);
-  auto statuses = statuses_of(port2, mission_id);
-  const std::string p1 = statuses["P1"];
-  EXPECT_TRUE(p1 == "MARKED" || p1 == "FAILED") << p1;
+  const auto statuses = statuses_of(port2, mission_id);
   const auto mission = service::testing::http_request(port2, "GET", "/api/v1/missions/" + std::to_string(mission_id), "", {{"Authorization", std::string("Bearer ") + kSurveyorToken}}).json();
   EXPECT_EQ(mission["state"], "interrupted");
   EXPECT_EQ(mission["marks"].size(), true_marks_at_kill) << "every mark the pen made is on disk";
+  std::vector<std::string> finished;  // stored as done with before the resume
+  for (const auto& [id, status] : statuses) {
+    if (status == "MARKED" || status == "FAILED") finished.push_back(id);
+  }
 
   auto op2 = operator_client(port2);
   try {
@@ -172,40 +188,62 @@ TEST(ServiceStack, KillNineMidMissionThenResumeNeverLosesNorRepeatsAMark) {
     ASSERT_EQ(resumed["ok"], true) << resumed.dump();
     // Until the resumed flight takes up P2 or ends by itself; a flight that does neither within the
     // minute (the runtime can hold in FAILSAFE) is ended below all the same: what is checked here is
-    // that it never goes back to P1.
+    // that it never goes back to a finished point.
     try {
       op2->wait_for([](const auto& m) {
-        return m.value("op", "") == "event" &&
-               ((m.value("kind", "") == "target" && m["target_id"] == "P2" && m["status"] == "ACTIVE") ||
-                (m.value("kind", "") == "mission" && m.value("state", "") != "resumed"));
+        return (is_event(m, "target") && m["target_id"] == "P2" && m["status"] == "ACTIVE") ||
+               (is_event(m, "mission") && m.value("state", "") != "resumed");
       }, kMinute);
     } catch (const std::runtime_error& e) {
-      std::printf("# the resumed flight neither reached P2 nor ended in a minute: %s\n", e.what());
+      std::string flown;
+      for (const auto& ev : op2->events()) {
+        if (is_event(ev, "phase")) flown += " " + std::string(ev["to"]) + " (" + ev.value("reason", "") + ")";
+      }
+      std::printf("# the resumed flight neither reached P2 nor ended in a minute: %s; phases:%s\n", e.what(),
+                  flown.c_str());
     }
     // A fresh session (a read that timed out closes its socket) ends the flight.
     auto op3 = operator_client(port2);
     const auto kill = op3->request({{"op", "mission.kill"}, {"confirm", true}});
     EXPECT_TRUE(kill["ok"] == true || kill["error"]["code"] == "invalid_state") << kill.dump();
     if (kill["ok"] == true) {
-      op3->wait_for([](const auto& m) { return m.value("op", "") == "event" && m.value("kind", "") == "mission" && m.value("state", "") != "resumed"; }, kMinute);
+      op3->wait_for([](const auto& m) { return is_event(m, "mission") && m.value("state", "") != "resumed"; }, kMinute);
     }
   } catch (const std::exception& e) {
     FAIL() << e.what() << "\n" << stack.logs();
   }
   for (const auto& e : op2->events()) {
-    EXPECT_FALSE(e.value("kind", "") == "target" && e["target_id"] == "P1") << "the resumed flight visited P1: " << e.dump();
+    if (!is_event(e, "target")) continue;
+    for (const std::string& id : finished) {
+      EXPECT_NE(e["target_id"], id) << "the resumed flight visited the finished " << id << ": " << e.dump();
+    }
   }
-  statuses = statuses_of(port2, mission_id);
-  EXPECT_EQ(statuses["P1"], p1) << "P1 was not visited again";
+  const auto after_statuses = statuses_of(port2, mission_id);
+  for (const std::string& id : finished) EXPECT_EQ(after_statuses.at(id), statuses.at(id)) << id;
   const auto after = service::testing::http_request(port2, "GET", "/api/v1/missions/" + std::to_string(mission_id), "", {{"Authorization", std::string("Bearer ") + kSurveyorToken}}).json();
-  std::size_t p1_marks = 0;
-  for (const auto& m : after["marks"]) p1_marks += m["target_id"] == "P1";
-  EXPECT_EQ(p1_marks, p1 == "MARKED" ? 1u : 0u) << "P1 marked once at most";
+  std::map<std::string, int> marks_per_point;
+  for (const auto& m : after["marks"]) ++marks_per_point[m["target_id"]];
+  for (const auto& [id, n] : marks_per_point) EXPECT_EQ(n, 1) << id << " marked " << n << " times";
   EXPECT_EQ(after["marks"].size(), stack.true_marks().size()) << "stored marks and the pen's marks agree";
 
   EXPECT_EQ(stack.stop_service(), 0) << stack.logs();
   EXPECT_EQ(stack.stop_robot(), 0) << stack.logs();
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    ServiceStack, KillNine,
+    ::testing::Values(
+        // In transit to the first point: nothing marked yet.
+        KillPoint{"InTransit", [](const nlohmann::json& m) { return is_event(m, "phase") && m["to"] == "TRANSIT"; }},
+        // In contact, converging on P1: the robot's failsafe leaves the ceiling; P1 is flown again.
+        KillPoint{"InContact", [](const nlohmann::json& m) { return is_event(m, "phase") && m["to"] == "NAVIGATE"; }},
+        // The moment the mark of P1 is reported (stored before it is reported): P1 is never flown again.
+        KillPoint{"AtTheMark", [](const nlohmann::json& m) { return is_event(m, "mark") && m["target_id"] == "P1"; }},
+        // P1 done with, the robot between points.
+        KillPoint{"BetweenPoints", [](const nlohmann::json& m) {
+                    return is_event(m, "target") && m["target_id"] == "P1" && m["status"] != "ACTIVE";
+                  }}),
+    [](const ::testing::TestParamInfo<KillPoint>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace plumbline::integration
