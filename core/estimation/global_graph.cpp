@@ -205,21 +205,26 @@ void GlobalGraph::marginalize_old() {
 }
 
 void GlobalGraph::compute_covariance() {
-  ceres::Covariance::Options options;
-  options.algorithm_type = ceres::DENSE_SVD;
-  options.null_space_rank = -1;  // pseudo-inverse: drop the directions the data does not observe
-  options.num_threads = 1;
-  ceres::Covariance covariance(options);
+  // Sparse QR first: the window is a chain, so it is fast, and exact while the Jacobian has full rank
+  // (the robot has moved). Standing still the yaw is unobservable and the Jacobian rank-deficient:
+  // sparse QR refuses it, and the dense SVD's pseudo-inverse drops the directions the data does not
+  // observe (about ten times slower on a full window: it was most of a global update).
   double* newest = nodes_.back()->pose;
   const std::vector<std::pair<const double*, const double*>> blocks = {{newest, newest}};
-  if (covariance.Compute(blocks, problem_.get())) {
+  for (const ceres::CovarianceAlgorithmType algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
+    ceres::Covariance::Options options;
+    options.algorithm_type = algorithm;
+    options.null_space_rank = -1;  // DENSE_SVD: pseudo-inverse
+    options.num_threads = 1;
+    ceres::Covariance covariance(options);
+    if (!covariance.Compute(blocks, problem_.get())) continue;
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
     covariance.GetCovarianceBlockInTangentSpace(newest, newest, C.data());
     covariance_ = C;
     covariance_ok_ = true;
-  } else {
-    covariance_ok_ = false;
+    return;
   }
+  covariance_ok_ = false;
 }
 
 double GlobalGraph::sigma_yaw() const {
