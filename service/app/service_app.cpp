@@ -87,6 +87,7 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
                s.period_p50_ms, s.jitter_p99_ms, s.cycle_p99_ms);
   const runtime::SolverStats solver = state.stats();
   spdlog::info("estimator thread: {} batches, {:.1f} s busy", solver.batches, solver.busy_seconds);
+  if (!solver.failure.empty()) spdlog::error("the estimator failed: {}", solver.failure);
   store.reset();
   spdlog::info("stopped; database closed");
   return 0;

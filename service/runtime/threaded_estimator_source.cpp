@@ -161,26 +161,55 @@ void ThreadedEstimatorSource::solver_main() {
       batch = taken = inbox_batches_;
     }
     const auto wall_start = std::chrono::steady_clock::now();
-    inner_.add(work);
     Published p;
     p.batch = batch;
-    const auto nav = inner_.nav_state();
-    if (nav) {
-      p.estimate = inner_.estimate(nav->t_ns, X_ST);
-      p.nav = *nav;
-      p.has_nav = true;
-    } else {
-      p.estimate = inner_.estimate(0, X_ST);
+    std::string failure;
+    try {
+      inner_.add(work);
+      const auto nav = inner_.nav_state();
+      if (nav) {
+        p.estimate = inner_.estimate(nav->t_ns, X_ST);
+        p.nav = *nav;
+        p.has_nav = true;
+      } else {
+        p.estimate = inner_.estimate(0, X_ST);
+      }
+    } catch (const std::exception& e) {
+      // The estimator is gone (the service must not die with it: the sequencer lands on an unhealthy
+      // state, and the control thread carries the last good one by the IMU meanwhile).
+      failure = e.what();
     }
     const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     {
       std::lock_guard lock(published_mutex_);
-      published_ = p;
+      if (failure.empty()) {
+        published_ = p;
+      } else {
+        published_.batch = batch;
+        published_.estimate.healthy = false;
+        published_.estimate.problem = "the estimator failed";
+        stats_.failure = failure;
+      }
       ++stats_.batches;
-      stats_.published_t_ns = p.has_nav ? p.nav.t_ns : -1;
+      stats_.published_t_ns = published_.has_nav ? published_.nav.t_ns : -1;
       stats_.busy_seconds += busy;
     }
     published_cv_.notify_all();
+    if (!failure.empty()) {
+      // Keep answering flush() but solve no more.
+      std::unique_lock lock(inbox_mutex_);
+      for (;;) {
+        inbox_cv_.wait(lock, [&] { return stop_ || inbox_batches_ > taken; });
+        if (stop_) return;
+        taken = inbox_batches_;
+        inbox_.clear();
+        {
+          std::lock_guard published_lock(published_mutex_);
+          published_.batch = taken;
+        }
+        published_cv_.notify_all();
+      }
+    }
   }
 }
 

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "core/estimation/nav_state.hpp"
@@ -54,6 +55,7 @@ struct SolverStats {
   std::uint64_t batches = 0;      ///< batches the solver has taken in
   TimeNs published_t_ns = -1;     ///< stamp of the newest published estimate
   double busy_seconds = 0.0;      ///< wall time spent in add() and estimate() of the inner source
+  std::string failure;            ///< what the estimator threw, if it did (it then solves no more)
 };
 
 class ThreadedEstimatorSource final : public StateSource {
