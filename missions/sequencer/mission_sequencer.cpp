@@ -415,7 +415,9 @@ SequencerOutputs MissionSequencer::outputs(const SequencerInputs& in) const {
   o.target_index = current_;
   o.motors_armed = is_flying(phase_) && !killed_;
   const bool contact = in_contact();
-  o.policies = phase_policies(phase_, contact).without(forced_off_);
+  o.requested = phase_policies(phase_, contact);
+  o.forced_off = forced_off_;
+  o.policies = o.requested.without(forced_off_);
   o.pen_extend = phase_ == Phase::kMark;
   using Mode = BaseGoal::Mode;
   switch (phase_) {

@@ -136,6 +136,8 @@ struct Transition {
 struct SequencerOutputs {
   Phase phase = Phase::kIdle;
   PolicySet policies;       ///< on after the operator's forced-off set is removed
+  PolicySet requested;      ///< what the phase switches on (phase_policies), before the forced-off set
+  PolicySet forced_off;     ///< what the operator forced off (policy.set enabled=false)
   BaseGoal base_goal;
   bool pen_extend = false;
   bool motors_armed = false;

@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/geometry/so3.hpp"
 #include "service/api/api_resources.hpp"
 #include "service/app/stream_messages.hpp"
 #include "service/runtime/lockstep_mission.hpp"
@@ -35,6 +36,7 @@ ControlLoop::ControlLoop(ControlLoopParams params, drivers::RobotInterface& robo
       store_(store),
       hub_(hub) {
   runtime_ = make_runtime({});
+  snapshot_.p_B_station = params_.runtime.p_B_station;  // configuration: known before the first cycle
   requests_.reserve(16);
   outbox_.reserve(256);
 }
@@ -232,14 +234,19 @@ void ControlLoop::update_snapshot(const runtime::CycleRecord& record, bool robot
   s.operator_link = operator_link_.load(std::memory_order_relaxed);
   s.prism_age_ns = record.prism_age_ns;
   s.vio_age_ns = record.vio_age_ns;
+  s.sensors = record.sensors;
   s.p_BT = record.p_BT;
-  s.p_BI = (record.state.X_BO * record.state.X_OI).translation();
+  const geometry::RigidTransform X_BI = record.state.X_BO * record.state.X_OI;
+  s.p_BI = X_BI.translation();
+  s.yaw_BI = geometry::yaw_of(X_BI.rotation());
   s.tool_error = record.tool_error;
   s.compression = record.compression;
   s.pen_extend = record.sequencer.pen_extend;
   s.motors_armed = record.sequencer.motors_armed;
   s.has_navigation = record.navigation != nullptr;
   if (record.navigation) s.navigation = record.navigation->telemetry;
+  s.policies_requested = record.sequencer.requested;
+  s.policies_forced_off = record.sequencer.forced_off;
 }
 
 // ---------------------------------------------------------------------------------------------------

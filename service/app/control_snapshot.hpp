@@ -12,6 +12,8 @@
 #include "core/common/time.hpp"
 #include "core/control/navigation_telemetry.hpp"
 #include "missions/sequencer/phase.hpp"
+#include "missions/sequencer/policy_set.hpp"
+#include "service/runtime/sensor_health.hpp"
 
 namespace plumbline::service {
 
@@ -34,16 +36,21 @@ struct ControlSnapshot {
   bool operator_link = false;
   TimeNs prism_age_ns = 0;
   TimeNs vio_age_ns = 0;
+  runtime::SensorRates sensors{};  ///< every sensor stream's rate and age, indexed by runtime::SensorStream
 
   // Navigation.
   Eigen::Vector3d p_BT = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_BI = Eigen::Vector3d::Zero();
+  double yaw_BI = 0.0;  ///< believed heading of the base in B [rad] (yaw of R_BO R_OI)
+  Eigen::Vector3d p_B_station = Eigen::Vector3d::Zero();  ///< the total station in B [m] (configuration)
   double tool_error = 0.0;   ///< [m]
   double compression = 0.0;  ///< [m]
   bool pen_extend = false;
   bool motors_armed = false;
   bool has_navigation = false;
   control::NavigationTelemetry navigation;
+  missions::PolicySet policies_requested;  ///< the phase switches them on (before the operator)
+  missions::PolicySet policies_forced_off; ///< the operator forced them off (policy.set)
 };
 
 }  // namespace plumbline::service

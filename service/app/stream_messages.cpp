@@ -13,13 +13,14 @@ constexpr double kRadToDeg = 57.29577951308232;
 
 double ms(TimeNs t) { return static_cast<double>(t) * 1e-6; }
 
-/// Rounded to 0.1 um: telemetry is read by people and plots, not by estimators.
-double round_m(double v) { return std::round(v * 1e7) * 1e-7; }
+/// Rounded to 0.1 um: telemetry is read by people and plots, not by estimators. (Divided, not multiplied
+/// by 1e-7: the quotient is the double nearest the decimal, so the JSON reads 1.6, not 1.5999999999999999.)
+double round_m(double v) { return std::round(v * 1e7) / 1e7; }
 
 template <typename Vector>
 nlohmann::json array_of(const Vector& v, double scale = 1.0) {
   nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(std::round(v[i] * scale * 1e6) * 1e-6);
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(std::round(v[i] * scale * 1e6) / 1e6);
   return a;
 }
 
@@ -38,6 +39,13 @@ nlohmann::json status_message(const ControlSnapshot& s, const std::vector<std::s
       {"prism_age_ms", s.prism_age_ns < never ? nlohmann::json(ms(s.prism_age_ns)) : nlohmann::json(nullptr)},
       {"vio_age_ms", s.vio_age_ns < never ? nlohmann::json(ms(s.vio_age_ns)) : nlohmann::json(nullptr)},
   };
+  for (std::size_t i = 0; i < runtime::kSensorStreamCount; ++i) {
+    const runtime::StreamRate& r = s.sensors[i];
+    sensors[std::string(runtime::kSensorStreamNames[i])] = {
+        {"rate_hz", std::round(r.rate_hz * 10.0) / 10.0},
+        {"age_ms", r.age_ns >= 0 ? nlohmann::json(ms(r.age_ns)) : nlohmann::json(nullptr)},
+        {"received", r.received}};
+  }
   return {
       {"phase", missions::phase_name(s.phase)},
       {"mission_id", s.mission_id != 0 ? nlohmann::json(s.mission_id) : nlohmann::json(nullptr)},
@@ -51,6 +59,7 @@ nlohmann::json status_message(const ControlSnapshot& s, const std::vector<std::s
         {"sigma_p_BT_xy_mm", s.sigma_p_BT_xy * 1e3},
         {"sigma_yaw_BO_deg", s.sigma_yaw_BO * kRadToDeg}}},
       {"sensors", std::move(sensors)},
+      {"p_B_station", {round_m(s.p_B_station.x()), round_m(s.p_B_station.y()), round_m(s.p_B_station.z())}},
       {"operator_link", s.operator_link},
       {"motors_armed", s.motors_armed},
       {"pen_extended", s.pen_extend},
@@ -67,8 +76,11 @@ nlohmann::json telemetry_message(const ControlSnapshot& s) {
   nlohmann::json policies = nlohmann::json::array();
   for (int i = 0; i < rmp::kPolicyCount; ++i) {
     const control::PolicyTelemetry& p = s.navigation.policies[static_cast<std::size_t>(i)];
+    const auto id = static_cast<rmp::PolicyId>(i);
     policies.push_back({{"name", rmp::kPolicyNames[static_cast<std::size_t>(i)]},
                         {"enabled", p.enabled},
+                        {"requested", s.policies_requested.on(id)},
+                        {"forced_off", s.policies_forced_off.on(id)},
                         {"valid", p.valid},
                         {"metric", array_of(p.metric)},
                         {"accel", array_of(p.accel)}});
@@ -81,6 +93,7 @@ nlohmann::json telemetry_message(const ControlSnapshot& s) {
       {"compression_mm", s.compression * 1e3},
       {"p_BT", {round_m(s.p_BT.x()), round_m(s.p_BT.y()), round_m(s.p_BT.z())}},
       {"p_BI", {round_m(s.p_BI.x()), round_m(s.p_BI.y()), round_m(s.p_BI.z())}},
+      {"yaw_BI_deg", std::round(s.yaw_BI * kRadToDeg * 1e3) / 1e3},
       {"base_accel_O", array_of(s.navigation.base_accel_O)},
       {"ee_velocity_B", array_of(s.navigation.ee_velocity_B)},
       {"wheel_omega", array_of(s.navigation.wheel_omega)},

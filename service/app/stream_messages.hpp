@@ -17,11 +17,14 @@
 namespace plumbline::service {
 
 /// {"phase", "mission_id", "target": {"id", "index", "total"}, "progress": {"done", "skipped", "failed",
-///  "total"}, "reason", "t", "estimator": {...}, "sensors": {...}, "operator_link", "loop": {...}}
+///  "total"}, "reason", "t", "estimator": {...}, "sensors": {"robot_link", "prism_age_ms", "vio_age_ms",
+///  "<stream>": {"rate_hz", "age_ms", "received"} for each of runtime::kSensorStreamNames}, "p_B_station",
+///  "operator_link", "loop": {...}}
 nlohmann::json status_message(const ControlSnapshot& s, const std::vector<std::string>& target_ids,
                               const std::string& reason, const LoopSummary& loop);
 
-/// {"t", "phase", "policies": [{"name", "enabled", "valid", "metric", "accel"}], "tool_error_mm", ...}
+/// {"t", "phase", "policies": [{"name", "enabled", "requested", "forced_off", "valid", "metric", "accel"}],
+///  "tool_error_mm", "p_BT", "p_BI", "yaw_BI_deg", ...}
 nlohmann::json telemetry_message(const ControlSnapshot& s);
 
 /// {"kind": "phase", "mission_id", "t", "from", "to", "reason"}

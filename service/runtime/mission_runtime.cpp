@@ -32,6 +32,7 @@ missions::CommandResult MissionRuntime::set_policy(std::string_view name, bool e
 void MissionRuntime::take_samples() {
   robot_.take_samples(batch_);
   state_.add(batch_);
+  sensor_health_.add(batch_);
   for (const ToolPoseSample& s : batch_.tool) {
     if (s.t_ns >= tool_t_) {
       tool_t_ = s.t_ns;
@@ -169,6 +170,7 @@ const CycleRecord& MissionRuntime::cycle() {
   record_.compression = compression;
   record_.prism_age_ns = in.prism_age_ns;
   record_.vio_age_ns = in.vio_age_ns;
+  record_.sensors = sensor_health_.at(t);
   return record_;
 }
 

@@ -8,7 +8,8 @@
 // state and the ages of the prism and VIO streams; turn them into the sequencer's inputs (pen tip
 // X_BT = X_BO X_OI X_IS X_ST, spring compression h_0 - z(p_ST)); step the sequencer; run the navigation
 // cycle with the policies the phase switches on (and the base goal of free flight); send the base
-// reference, wheel speeds and pen command. Nothing here allocates per cycle except on phase changes.
+// reference, wheel speeds and pen command; count every sensor stream's rate and age (SensorHealth).
+// Nothing here allocates per cycle except on phase changes.
 
 #include <optional>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "drivers/robot_interface.hpp"
 #include "missions/plan/plan.hpp"
 #include "missions/sequencer/mission_sequencer.hpp"
+#include "service/runtime/sensor_health.hpp"
 #include "service/runtime/state_source.hpp"
 
 namespace plumbline::runtime {
@@ -57,6 +59,7 @@ struct CycleRecord {
   double compression = 0.0;
   TimeNs prism_age_ns = 0;
   TimeNs vio_age_ns = 0;
+  SensorRates sensors{};  ///< rate and age of every sensor stream, indexed by SensorStream
 };
 
 class MissionRuntime {
@@ -93,6 +96,7 @@ class MissionRuntime {
   missions::MissionSequencer sequencer_;
   control::NavigationCycle navigation_;
   drivers::SensorBatch batch_;
+  SensorHealth sensor_health_;
   CycleRecord record_;
   geometry::RigidTransform X_ST_;
   geometry::RigidTransform X_ST_rest_;

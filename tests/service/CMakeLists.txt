@@ -29,6 +29,9 @@ if(TARGET plumbline::service_runtime)
   plumbline_test(NAME service_threaded_estimator_tests LABEL integration
     SOURCES runtime/threaded_estimator_source_test.cpp
     DEPS plumbline::service_runtime plumbline_synthetic)
+  plumbline_test(NAME service_sensor_health_tests LABEL unit
+    SOURCES runtime/sensor_health_test.cpp
+    DEPS plumbline::service_runtime)
 endif()
 if(TARGET plumbline::plumbline_experiments)
   plumbline_test(NAME service_mission_experiments_tests LABEL integration TIMEOUT 300

@@ -1,3 +1,6 @@
 plumbline_test(NAME service_control_loop_tests LABEL integration TIMEOUT 60
   SOURCES control_loop_test.cpp
   DEPS plumbline::service_app)
+plumbline_test(NAME service_stream_messages_tests LABEL unit
+  SOURCES stream_messages_test.cpp
+  DEPS plumbline::service_app)

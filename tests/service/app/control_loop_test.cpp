@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
+#include <numbers>
 #include <thread>
 
 #include "missions/plan/plan_json.hpp"
@@ -59,6 +61,11 @@ class EventLog final : public StreamSubscriber {
     std::lock_guard lock(mutex_);
     if (kind == StreamKind::kEvents) events_.push_back(nlohmann::json::parse(*text));
     if (kind == StreamKind::kStatus) last_status_ = nlohmann::json::parse(*text);
+    if (kind == StreamKind::kTelemetry) last_telemetry_ = nlohmann::json::parse(*text);
+  }
+  nlohmann::json last_telemetry() {
+    std::lock_guard lock(mutex_);
+    return last_telemetry_;
   }
   std::vector<nlohmann::json> events() {
     std::lock_guard lock(mutex_);
@@ -73,6 +80,7 @@ class EventLog final : public StreamSubscriber {
   std::mutex mutex_;
   std::vector<nlohmann::json> events_;
   nlohmann::json last_status_;
+  nlohmann::json last_telemetry_;
 };
 
 missions::Plan plan_of(const std::string& json) {
@@ -287,6 +295,62 @@ TEST_F(ControlLoopTest, AnInterruptedMissionResumesWithoutVisitingAFinishedPoint
   EXPECT_EQ(starts, 2u);
   // Killed: nothing to resume.
   EXPECT_FALSE(store_->mission(started.mission_id)->resumable());
+}
+
+TEST_F(ControlLoopTest, StreamsShowTheStationEverySensorsRateAndThePoliciesTheOperatorForcedOff) {
+  // Placed as missions/scenarios/default.json places it: the prism faces the station on the ground (at
+  // a heading of 0 the base blocks the line of sight, and the prism stream shows none yet).
+  loop_->stop();
+  loop_.reset();
+  drivers::sim::Scenario scenario;
+  scenario.start.yaw = 135.0 * std::numbers::pi / 180.0;
+  robot_ = std::make_unique<SteppedMockRobot>(scenario);
+  state_ = std::make_unique<runtime::PerfectStateSource>(robot_->robot);
+  make_loop();
+  robot_->pace(10.0);
+  // The station of the configuration, in the status before any mission.
+  const Eigen::Vector3d station = robot_->robot.scenario().station;
+  ASSERT_TRUE(wait_for([&] { return log_->last_status().contains("p_B_station"); }, std::chrono::seconds(5)));
+  const nlohmann::json p = log_->last_status()["p_B_station"];
+  ASSERT_EQ(p.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(p[static_cast<std::size_t>(i)].get<double>(), station[i], 1e-6);
+
+  // Every stream of the mock robot at its rate, once a second of sensor time has passed.
+  const auto rate = [&](const char* name) {
+    const nlohmann::json s = log_->last_status();
+    return s.contains("sensors") && s["sensors"].contains(name) ? s["sensors"][name]["rate_hz"].get<double>() : 0.0;
+  };
+  ASSERT_TRUE(wait_for([&] { return rate("imu") > 150.0 && rate("wheels") > 0.0 && rate("pen") > 0.0; },
+                       std::chrono::seconds(10)));
+  ASSERT_TRUE(wait_for([&] { return loop_->snapshot().t_ns > 2 * kNsPerSecond; }, std::chrono::seconds(10)));
+  const nlohmann::json sensors = log_->last_status()["sensors"];
+  std::printf("sensors: %s\n", sensors.dump().c_str());
+  const std::map<std::string, double> nominal = {{"imu", 200.0}, {"vio", 30.0}, {"prism", 15.0}, {"tool", 60.0},
+                                                 {"depth", 30.0}, {"wheels", 50.0}, {"pen", 20.0}};
+  for (const auto& [name, hz] : nominal) {
+    ASSERT_TRUE(sensors.contains(name)) << name;
+    EXPECT_NEAR(sensors[name]["rate_hz"].get<double>(), hz, 0.3 * hz) << name;
+    ASSERT_TRUE(sensors[name]["age_ms"].is_number()) << name;
+    EXPECT_LT(sensors[name]["age_ms"].get<double>(), 5.0 * 1000.0 / hz + 100.0) << name;
+    EXPECT_GT(sensors[name]["received"].get<std::int64_t>(), 0) << name;
+  }
+  EXPECT_TRUE(log_->last_telemetry()["yaw_BI_deg"].is_number());
+
+  // The operator forces a policy off: telemetry says so (and that it does not act) until it is allowed.
+  const auto depth_servoing = [&] {
+    const nlohmann::json telemetry = log_->last_telemetry();
+    for (const nlohmann::json& q : telemetry["policies"]) {
+      if (q["name"] == "depth_servoing") return q;
+    }
+    return nlohmann::json();
+  };
+  EXPECT_EQ(depth_servoing()["forced_off"], false);
+  ASSERT_TRUE(loop_->set_policy(missions::PolicyId::kDepthServoing, false).ok);
+  ASSERT_TRUE(wait_for([&] { return depth_servoing()["forced_off"] == true; }, std::chrono::seconds(5)));
+  EXPECT_EQ(depth_servoing()["enabled"], false);
+  EXPECT_EQ(loop_->snapshot().policies_forced_off.on(missions::PolicyId::kDepthServoing), true);
+  ASSERT_TRUE(loop_->set_policy(missions::PolicyId::kDepthServoing, true).ok);
+  ASSERT_TRUE(wait_for([&] { return depth_servoing()["forced_off"] == false; }, std::chrono::seconds(5)));
 }
 
 }  // namespace
