@@ -1,7 +1,9 @@
 // The dashboard in a real headless chromium against plumbline-service with plumbline-mock-robot (issue 8):
 // the page loads with no console error; the phase and the charts update live; a viewer sees no operator
 // control; an operator uploads a bad CSV and sees the line-numbered error, uploads a good plan, starts,
-// pauses (PAUSED within 1 s) and resumes. Screenshots go to $PLUMBLINE_E2E_OUT (the build folder).
+// pauses (PAUSED within 1 s) and resumes; the map draws the total station where the service says it
+// stands; every sensor's rate and age is shown; a policy the operator forces off shows forced off on
+// both pages. Screenshots go to $PLUMBLINE_E2E_OUT (the build folder).
 
 import assert from "node:assert/strict";
 import path from "node:path";
@@ -17,6 +19,11 @@ const kOperator = "demo-operator-token-0001";
 const kOperatorControls = ["btn-start", "btn-pause", "btn-resume", "btn-skip", "btn-retry", "btn-abort", "btn-land",
                            "btn-kill", "btn-pen"];
 const kPolicies = ["ee_navigation", "spring_loading", "depth_servoing", "ee_following", "prism_tracking"];
+// Nominal rates of the mock robot's streams in sensor time (SPEC 2 Table 1; the servos' state streams
+// of drivers/sim/sensor_params.hpp), whatever the wall-clock speed.
+const kSensorRates = { imu: 200, vio: 30, prism: 15, tool: 60, depth: 30, wheels: 50, pen: 20 };
+// The station of deploy/config/demo.json ("runtime.station"), which the e2e configuration keeps.
+const kStation = "1.000,1.000";
 
 const stack = new Stack({ out, speed: Number(process.env.PLUMBLINE_E2E_SPEED ?? 2) });
 const browser = new Browser({ out });
@@ -46,6 +53,25 @@ async function recordPhases(page) {
       window.__pauseClickAt = performance.now();
     }, true);
   });
+}
+
+/// The sensor table's rows: {name: {rate, age, ok}} as shown.
+async function sensorRows(page) {
+  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('[data-testid="sensors"] tbody tr')]
+    .filter((tr) => !tr.hidden)
+    .map((tr) => [tr.dataset.sensor, {
+      rate: tr.querySelector("[data-role=rate]")?.textContent ?? "",
+      age: tr.querySelector("[data-role=age]")?.textContent ?? "",
+      ok: tr.querySelector("[data-role=ok]")?.textContent ?? "",
+    }])));
+}
+
+/// Clicks a policy's operator switch and waits until the telemetry says it is forced off (or allowed).
+async function togglePolicy(page, policy, forcedOff) {
+  const card = byId(page, `policy-${policy}`);
+  await card.locator("label.switch").click();
+  await page.waitForFunction(([p, f]) => document.querySelector(`[data-testid="policy-${p}"]`).dataset.forcedOff === f,
+                             [policy, String(forcedOff)], { timeout: 3000 });
 }
 
 async function samples(page, policy) {
@@ -85,6 +111,50 @@ describe("dashboard against the service and the mock robot", () => {
     // Telemetry flows into the charts.
     const s0 = await samples(viewer, "prism_tracking");
     await viewer.waitForFunction((n) => Number(document.querySelector('[data-testid="policy-prism_tracking"]').dataset.samples) > n + 3, s0);
+    // The total station is drawn on the map where the service's configuration puts it.
+    await viewer.waitForFunction((s) => document.querySelector('[data-testid="map"]').dataset.station === s, kStation,
+                                 { timeout: 5000 });
+    // Every sensor's rate and age, at about its nominal rate (sensor time, rated over the last second).
+    await viewer.waitForFunction((n) => [...document.querySelectorAll('[data-testid="sensors"] tbody tr')]
+      .filter((tr) => !tr.hidden && tr.querySelector("[data-role=rate]")?.textContent.endsWith("Hz")).length >= n,
+      Object.keys(kSensorRates).length, { timeout: 5000 });
+    // A sensor shown ok runs at about its nominal rate; one shown in dropout is old (its rate falls within a
+    // second). Rates are of sensor time, but a stalled control loop can lose best-effort samples for a
+    // moment: each sensor must be seen consistent at least once within a few seconds. The IMU is the
+    // control loop's clock: it is never out while the page is live.
+    const consistent = (name, r) => {
+      const nominal = kSensorRates[name];
+      const hz = Number(r.rate.replace(/ Hz$/, ""));
+      if (!/^\d+(\.\d)? m?s$/.test(r.age)) return false;
+      const ageS = Number(r.age.replace(/ m?s$/, "")) / (r.age.endsWith(" ms") ? 1000 : 1);
+      if (r.ok === "ok") return hz >= 0.6 * nominal && hz <= 1.4 * nominal;
+      return r.ok === "dropout" && ageS > Math.max(0.25, 5 / nominal) && name !== "imu";
+    };
+    const seen = new Map();
+    let rows = {};
+    for (const until = Date.now() + 6000; Date.now() < until && seen.size < Object.keys(kSensorRates).length;) {
+      rows = await sensorRows(viewer);
+      for (const name of Object.keys(kSensorRates)) {
+        if (rows[name] && consistent(name, rows[name]) && !seen.has(name)) seen.set(name, rows[name]);
+      }
+      await viewer.waitForTimeout(250);
+    }
+    console.log(`# sensors shown: ${Object.entries(rows).map(([k, r]) => `${k} ${r.rate} ${r.age} ${r.ok}`).join("; ")}`);
+    for (const name of Object.keys(kSensorRates)) {
+      assert.ok(seen.has(name), `${name} never showed a consistent rate and age: ${JSON.stringify(rows[name])}`);
+    }
+    assert.match(await viewer.locator("#est-yaw").textContent(), /°$/);
+    assert.match(await viewer.locator("#est-pos").textContent(), / m{1,2}$/);
+    // A sensor shown in dropout is shaded in the estimator's chart.
+    const shaded = (await viewer.locator("#estimator-chart").getAttribute("data-dropouts") ?? "").split(",");
+    for (const [name, r] of Object.entries(await sensorRows(viewer))) {
+      if (r.ok === "dropout") assert.ok(shaded.includes(name), `${name} is in dropout but not shaded (${shaded})`);
+    }
+    console.log(`# dropouts shaded: ${shaded.join(", ") || "none"}`);
+    assert.match(await viewer.locator("#est-heading").textContent(), /°$/);
+    for (const p of kPolicies) {
+      assert.equal(await byId(viewer, `policy-${p}`).getAttribute("data-forced-off"), "false", `${p} forced off at first`);
+    }
     await browser.screenshot(viewer, "01-viewer.png");
     assertNoConsoleErrors();
   });
@@ -143,7 +213,19 @@ describe("dashboard against the service and the mock robot", () => {
     assert.ok(phases.includes("PAUSED"));
     // The charts went on updating through it all.
     assert.ok(await samples(operator, "prism_tracking") > c0, "the charts stopped");
-    await operator.waitForTimeout(1500);
+    // The operator forces a policy off: both pages show it forced off, with the operator's switch off;
+    // allowed again, it is not. (Depth servoing: the one flight phase it acts in lasts seconds.)
+    await togglePolicy(operator, "depth_servoing", true);
+    assert.equal(await byId(operator, "policy-depth_servoing").locator("input[type=checkbox]").isChecked(), false);
+    await byId(viewer, "policy-depth_servoing").locator('[data-role=forced]:not([hidden])').waitFor({ timeout: 3000 });
+    assert.equal(await byId(viewer, "policy-depth_servoing").getAttribute("data-forced-off"), "true");
+    assert.equal(await byId(viewer, "policy-depth_servoing").getAttribute("data-enabled"), "false");
+    await browser.screenshot(operator, "05-policy-forced-off.png");
+    await togglePolicy(operator, "depth_servoing", false);
+    assert.equal(await byId(operator, "policy-depth_servoing").locator("input[type=checkbox]").isChecked(), true);
+    await viewer.waitForFunction(() =>
+      document.querySelector('[data-testid="policy-depth_servoing"]').dataset.forcedOff === "false", null, { timeout: 3000 });
+    await operator.waitForTimeout(1000);
     await browser.screenshot(operator, "05-resumed.png");
     await browser.screenshot(viewer, "06-viewer-live.png");
     stack.checkAlive();

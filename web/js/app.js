@@ -16,9 +16,10 @@ const kPolicyLabels = {
   ee_navigation: "EE navigation", spring_loading: "Spring loading", depth_servoing: "Depth servoing",
   ee_following: "EE following", prism_tracking: "Prism tracking",
 };
-// Sensors in the order shown, with their nominal rates (SPEC 2, Table 1) to judge a dropout.
+// Sensors in the order shown, with their nominal rates (SPEC 2, Table 1; the servos' state streams of the
+// mock robot, drivers/sim/sensor_params.hpp) to judge a dropout.
 const kSensors = [["imu", "IMU", 200], ["vio", "VIO", 30], ["prism", "Total station", 15], ["tool", "Tool camera", 60],
-                  ["depth", "Depth", 30]];
+                  ["depth", "Depth", 30], ["wheels", "Wheel servos", 50], ["pen", "Pen servo", 20]];
 const kStaleAfterS = 2.0;
 const kStreamRateHz = 10;
 const kRoles = ["viewer", "surveyor", "operator"];
@@ -43,7 +44,11 @@ const $ = (id) => document.getElementById(id);
 /// A sensor's health from the status stream: nested ({"prism": {"rate_hz", "age_ms"}}) or flat
 /// ({"prism_age_ms", "prism_rate_hz"}); an age of null means no sample yet. Null when not reported.
 function sensorRecord(sensors, key) {
-  if (sensors[key] && typeof sensors[key] === "object") return sensors[key];
+  if (sensors[key] && typeof sensors[key] === "object") {
+    const s = sensors[key];
+    const ageKey = ["age_ms", "age_s", "age_ns"].find((k) => k in s);
+    return ageKey && s[ageKey] === null ? { ...s, never: true } : s;
+  }
   const ageKey = [`${key}_age_ms`, `${key}_age_s`, `${key}_age_ns`].find((k) => k in sensors);
   const rateKey = `${key}_rate_hz`;
   if (!ageKey && !(rateKey in sensors)) return null;
@@ -260,7 +265,8 @@ class Dashboard {
       if (!chart) continue;
       const w = metricWeight(p.metric), a = accelNorm(p.accel);
       chart.push(tS, w, a);
-      this.setPolicyEnabled_(p.name, p.enabled, typeof p.forced_off === "boolean" ? !p.forced_off : p.allowed);
+      this.setPolicyEnabled_(p.name, p.enabled, typeof p.forced_off === "boolean" ? !p.forced_off : p.allowed,
+                             p.requested);
       const values = document.querySelector(`[data-testid="policy-${p.name}"] [data-role=values]`);
       values.textContent = `w ${fixed(w, 1)} · a ${fixed(a, 2)} m/s²`;
     }
@@ -269,8 +275,10 @@ class Dashboard {
     compression.hidden = typeof t.compression_mm !== "number";
     if (!compression.hidden) compression.textContent = `springs ${t.compression_mm.toFixed(1)} mm`;
     if (t.estimator || t.sensors) this.showEstimator_(t.estimator ?? {}, t.sensors ?? {});
-    // p_BI (the base's IMU) and p_BT (the pen tip), believed, in B.
+    // p_BI (the base's IMU) and p_BT (the pen tip), believed, in B; yaw_BI_deg the base's heading.
     const base = position(t.p_BI ?? t.base), tool = position(t.p_BT ?? t.tool);
+    if (base && typeof t.yaw_BI_deg === "number") base.yaw = (t.yaw_BI_deg * Math.PI) / 180;
+    if (typeof t.yaw_BI_deg === "number") $("est-heading").textContent = `${t.yaw_BI_deg.toFixed(1)}°`;
     if (base || tool) this.map_.setRobot({ base: base ?? this.map_.base, tool: tool ?? this.map_.tool });
   }
 
@@ -385,6 +393,7 @@ class Dashboard {
         <div class="policy-h">
           <span class="policy-name">${kPolicyLabels[name]}</span>
           <span class="badge" data-role="state">—</span>
+          <span class="badge forced" data-role="forced" hidden>forced off</span>
           <span class="policy-values muted" data-role="values" title="metric weight (trace of diag(A)) and acceleration (norm of f, linear part)"></span>
           <label class="switch op-only" hidden title="Operator: allow the sequencer to use this policy, or force it off">
             <input type="checkbox" data-role="toggle" checked aria-label="${name} allowed"><i></i></label>
@@ -403,17 +412,28 @@ class Dashboard {
 
   /// `enabled`: the policy acts now (the phase wants it and the operator allows it). `allowed`: the
   /// operator's switch (not forced off); when the service does not say, the switch keeps what this page
-  /// last set (allowed at first).
-  setPolicyEnabled_(name, enabled, allowed) {
+  /// last set (allowed at first). `requested`: the phase's table switches it on (the sequencer's own
+  /// enabling), when the service says.
+  setPolicyEnabled_(name, enabled, allowed, requested) {
     const card = document.querySelector(`[data-testid="policy-${name}"]`);
     const toggle = card.querySelector("[data-role=toggle]");
     if (typeof allowed === "boolean" && document.activeElement !== toggle) toggle.checked = allowed;
-    if (this.policyState_.get(name) === enabled) return;
-    this.policyState_.set(name, enabled);
+    const forced = allowed === false;
+    const state = `${enabled}/${forced}/${requested}`;
+    if (this.policyState_.get(name) === state) return;
+    this.policyState_.set(name, state);
     card.dataset.enabled = String(enabled);
+    card.dataset.forcedOff = String(forced);
+    if (typeof requested === "boolean") card.dataset.requested = String(requested);
     const badge = card.querySelector("[data-role=state]");
     badge.textContent = enabled ? "on" : "off";
     badge.className = `badge ${enabled ? "on" : "off"}`;
+    badge.title = enabled ? "acting now" : requested === false ? "this phase does not use it" : "off";
+    const flag = card.querySelector("[data-role=forced]");
+    flag.hidden = !forced;
+    flag.textContent = "forced off";
+    flag.title = "the operator forced this policy off: the sequencer cannot switch it on until it is allowed again" +
+      (requested === true ? " (this phase would use it now)" : "");
   }
 
   // --- estimator -----------------------------------------------------------------------------------------
@@ -438,7 +458,11 @@ class Dashboard {
     const yaw = pick(est, [["sigma_yaw_BO_deg", 1], ["yaw_sigma_deg", 1], ["yaw_sigma_rad", 180 / Math.PI]]);
     const pos = pick(est, [["sigma_p_BT_xy_mm", 1], ["position_sigma_mm", 1], ["position_sigma_m", 1000]]);
     if (yaw !== null) $("est-yaw").textContent = `${yaw.toFixed(3)}°`;
-    if (pos !== null) $("est-pos").textContent = `${pos.toFixed(pos < 10 ? 2 : pos < 100 ? 1 : 0)} mm`;
+    // Before the global alignment the service reports a huge 1-sigma (meters or more): shown in meters.
+    if (pos !== null) {
+      $("est-pos").textContent = pos < 1000 ? `${pos.toFixed(pos < 10 ? 2 : pos < 100 ? 1 : 0)} mm`
+        : pos < 100000 ? `${(pos / 1000).toFixed(pos < 10000 ? 1 : 0)} m` : "> 100 m";
+    }
     const flags = [];
     if (est.initialized === false || est.global_initialized === false) flags.push("not initialized");
     if (est.healthy === false || est.ok === false) flags.push("unhealthy");

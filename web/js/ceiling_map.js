@@ -218,7 +218,12 @@ export class CeilingMap {
       }
     });
 
-    if (this.station_) this.drawStation_(g, X(this.station_.e), Y(this.station_.n));
+    if (this.station_) {
+      const sx = X(this.station_.e), sy = Y(this.station_.n);
+      if (this.base_ && this.robotTrusted_ !== false) this.drawSightLine_(g, sx, sy, X(this.base_.e), Y(this.base_.n));
+      this.drawStation_(g, sx, sy);
+    }
+    this.canvas_.dataset.station = this.station_ ? `${this.station_.e.toFixed(3)},${this.station_.n.toFixed(3)}` : "";
     g.globalAlpha = this.robotTrusted_ === false ? 0.35 : 1;
     if (this.base_) this.drawBase_(g, X(this.base_.e), Y(this.base_.n), this.base_.yaw ?? 0);
     if (this.tool_) this.drawTool_(g, X(this.tool_.e), Y(this.tool_.n));
@@ -230,7 +235,7 @@ export class CeilingMap {
       g.fillStyle = "#667085";
       g.font = "14px system-ui, sans-serif";
       g.textAlign = "center";
-      g.fillText("No plan yet: upload or select one", cw / 2, ch / 2);
+      g.fillText("No plan yet: upload or select one", cw / 2, margin.t + 40);
       g.textAlign = "left";
     }
     this.canvas_.dataset.targets = String(this.targets_.length);
@@ -313,12 +318,31 @@ export class CeilingMap {
     g.beginPath(); g.moveTo(x - 9, y); g.lineTo(x + 9, y); g.moveTo(x, y - 9); g.lineTo(x, y + 9); g.stroke();
   }
 
+  /// The total station: a tripod seen from above (three legs at 120 degrees) under its instrument.
   drawStation_(g, x, y) {
+    g.strokeStyle = "#0e7090";
+    g.lineWidth = 2;
+    for (let i = 0; i < 3; ++i) {
+      const a = (i * 2 * Math.PI) / 3 - Math.PI / 2;
+      g.beginPath(); g.moveTo(x, y); g.lineTo(x + 11 * Math.cos(a), y + 11 * Math.sin(a)); g.stroke();
+    }
     g.fillStyle = "#0e7090";
-    g.beginPath(); g.moveTo(x, y - 9); g.lineTo(x + 8, y + 6); g.lineTo(x - 8, y + 6); g.closePath(); g.fill();
+    g.beginPath(); g.moveTo(x, y - 7); g.lineTo(x + 6, y + 4); g.lineTo(x - 6, y + 4); g.closePath(); g.fill();
+    g.fillStyle = "#ffffff";
+    g.beginPath(); g.arc(x, y, 2, 0, 2 * Math.PI); g.fill();
     g.fillStyle = "#0e7090";
-    g.font = "10px system-ui, sans-serif";
-    g.fillText("TS", x + 10, y + 4);
+    g.font = "bold 10px system-ui, sans-serif";
+    g.fillText("TS", x + 12, y + 4);
+  }
+
+  /// The station's line of sight to the robot's prism (dashed, faint).
+  drawSightLine_(g, x0, y0, x1, y1) {
+    g.save();
+    g.strokeStyle = "rgba(14,112,144,0.35)";
+    g.lineWidth = 1;
+    g.setLineDash([4, 4]);
+    g.beginPath(); g.moveTo(x0, y0); g.lineTo(x1, y1); g.stroke();
+    g.restore();
   }
 
   drawScaleBar_(g, scale, margin, ch) {

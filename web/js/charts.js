@@ -5,8 +5,8 @@ import uPlot from "../vendor/uplot/uPlot.esm.js";
 
 export const kWindowS = 30;
 const kMaxPoints = 2000;
-const kPolicyChartHeight = 50;
-const kEstimatorChartHeight = 84;
+const kPolicyChartHeight = 46;
+const kEstimatorChartHeight = 70;
 
 /// A rolling window of columns [x, y1, y2, ...], x increasing; restarts when x goes back (a new mission's
 /// sensor time).
@@ -132,6 +132,9 @@ export const kSensorColors = {
   prism: "rgba(155,81,224,0.18)",
   tool: "rgba(14,112,144,0.16)",
   depth: "rgba(31,157,85,0.16)",
+  wheels: "rgba(181,71,8,0.16)",
+  pen: "rgba(193,21,116,0.14)",
+  robot_link: "rgba(71,84,103,0.2)",
 };
 
 export class EstimatorChart {
@@ -182,9 +185,12 @@ export class EstimatorChart {
     }
     const keepFrom = tS - kWindowS;
     this.dropouts_ = this.dropouts_.filter((d) => d.t1 === null || d.t1 >= keepFrom);
+    this.container_.dataset.dropouts = this.droppedSensors.join(",");
   }
 
   get dropoutCount() { return this.dropouts_.length; }
+  /// The sensors with a dropout in the window (shaded), for the page's data-dropouts.
+  get droppedSensors() { return [...new Set(this.dropouts_.map((d) => d.sensor))]; }
 
   shade_(u) {
     const ctx = u.ctx;
