@@ -230,6 +230,7 @@ void ControlLoop::update_snapshot(const runtime::CycleRecord& record, bool robot
   s.estimator_initialized = record.state.initialized;
   s.sigma_p_BT_xy = record.state.sigma_p_BT_xy;
   s.sigma_yaw_BO = record.state.sigma_yaw_BO;
+  s.estimator_problem = record.state.problem;
   s.robot_link = robot_alive;
   s.operator_link = operator_link_.load(std::memory_order_relaxed);
   s.prism_age_ns = record.prism_age_ns;

@@ -30,6 +30,7 @@ struct ControlSnapshot {
   bool estimator_initialized = false;
   double sigma_p_BT_xy = 0.0;  ///< [m]
   double sigma_yaw_BO = 0.0;   ///< [rad]
+  const char* estimator_problem = nullptr;  ///< why not healthy (a static string of the state source)
 
   // Links and sensors.
   bool robot_link = false;

@@ -465,7 +465,7 @@ class Dashboard {
     }
     const flags = [];
     if (est.initialized === false || est.global_initialized === false) flags.push("not initialized");
-    if (est.healthy === false || est.ok === false) flags.push("unhealthy");
+    if (est.healthy === false || est.ok === false) flags.push(typeof est.problem === "string" ? `unhealthy: ${est.problem}` : "unhealthy");
     else if (est.healthy === true) flags.push("healthy");
     if (typeof est.healthy === "boolean" || typeof est.initialized === "boolean") {
       this.map_.setRobotTrusted(est.healthy !== false && est.initialized !== false);

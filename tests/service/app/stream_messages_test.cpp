@@ -43,6 +43,10 @@ TEST(StreamMessages, StatusCarriesTheStationAndEverySensorsRateAndAge) {
   const nlohmann::json m = status_message(snapshot_in_navigate(), {"P1", "P2"}, "converged", {});
   EXPECT_EQ(m["phase"], "NAVIGATE");
   EXPECT_EQ(m["target"]["id"], "P1");
+  EXPECT_TRUE(m["estimator"]["problem"].is_null()) << "healthy";
+  ControlSnapshot unhealthy = snapshot_in_navigate();
+  unhealthy.estimator_problem = "diverged: speed 4.2 m/s";
+  EXPECT_EQ(status_message(unhealthy, {}, "", {})["estimator"]["problem"], "diverged: speed 4.2 m/s");
   ASSERT_TRUE(m["p_B_station"].is_array());
   EXPECT_EQ(m["p_B_station"], nlohmann::json::array({1.0, 1.25, 1.6}));
 
