@@ -149,8 +149,8 @@ void ThreadedEstimatorSource::solver_main() {
   reserve(work, threading_.reserve_samples);
   geometry::RigidTransform X_ST;
   std::uint64_t taken = 0;
+  bool failed = false;  // the estimator threw: it solves no more, flush() is still answered
   for (;;) {
-    std::uint64_t batch = 0;
     {
       std::unique_lock lock(inbox_mutex_);
       inbox_cv_.wait(lock, [&] { return stop_ || inbox_batches_ > taken; });
@@ -158,58 +158,50 @@ void ThreadedEstimatorSource::solver_main() {
       work.clear();
       std::swap(work, inbox_);
       X_ST = inbox_X_ST_;
-      batch = taken = inbox_batches_;
+      taken = inbox_batches_;
+    }
+    if (failed) {
+      {
+        std::lock_guard lock(published_mutex_);
+        published_.batch = taken;
+      }
+      published_cv_.notify_all();
+      continue;
     }
     const auto wall_start = std::chrono::steady_clock::now();
     Published p;
-    p.batch = batch;
+    p.batch = taken;
     std::string failure;
     try {
       inner_.add(work);
       const auto nav = inner_.nav_state();
+      p.estimate = inner_.estimate(nav ? nav->t_ns : 0, X_ST);
       if (nav) {
-        p.estimate = inner_.estimate(nav->t_ns, X_ST);
         p.nav = *nav;
         p.has_nav = true;
-      } else {
-        p.estimate = inner_.estimate(0, X_ST);
       }
     } catch (const std::exception& e) {
-      // The estimator is gone (the service must not die with it: the sequencer lands on an unhealthy
-      // state, and the control thread carries the last good one by the IMU meanwhile).
+      // The estimator is gone; the service must not die with it: the sequencer lands on the unhealthy
+      // state, and the control thread carries the last good one by the IMU meanwhile.
       failure = e.what();
+      failed = true;
     }
     const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     {
       std::lock_guard lock(published_mutex_);
-      if (failure.empty()) {
-        published_ = p;
-      } else {
-        published_.batch = batch;
+      if (failed) {
+        published_.batch = taken;
         published_.estimate.healthy = false;
         published_.estimate.problem = "the estimator failed";
         stats_.failure = failure;
+      } else {
+        published_ = p;
       }
       ++stats_.batches;
       stats_.published_t_ns = published_.has_nav ? published_.nav.t_ns : -1;
       stats_.busy_seconds += busy;
     }
     published_cv_.notify_all();
-    if (!failure.empty()) {
-      // Keep answering flush() but solve no more.
-      std::unique_lock lock(inbox_mutex_);
-      for (;;) {
-        inbox_cv_.wait(lock, [&] { return stop_ || inbox_batches_ > taken; });
-        if (stop_) return;
-        taken = inbox_batches_;
-        inbox_.clear();
-        {
-          std::lock_guard published_lock(published_mutex_);
-          published_.batch = taken;
-        }
-        published_cv_.notify_all();
-      }
-    }
   }
 }
 
