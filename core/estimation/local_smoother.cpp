@@ -342,7 +342,20 @@ void LocalSmoother::marginalize_old() {
   const TimeNs horizon = nodes_.back()->t_ns - params_.window_ns;
   std::size_t count = 0;
   while (count + 2 < nodes_.size() && nodes_[count]->t_ns < horizon) ++count;
-  if (count == 0) return;
+  // In chunks of a few nodes: the Schur complement of one chunk is a dense solve in the chunk's size, so
+  // removing many nodes at once (an update after a long gap, when the caller fell behind) would cost the
+  // cube of the backlog (seconds, then gigabytes) where chunks cost linearly. Marginalizing a chain one
+  // chunk after another at the same linearization point gives the same prior; one update's worth (about
+  // 7 nodes in paper mode at 30 Hz) is one chunk, as before.
+  constexpr std::size_t kMaxNodesPerChunk = 8;
+  while (count > 0) {
+    const std::size_t chunk = std::min(count, kMaxNodesPerChunk);
+    marginalize_front(chunk);
+    count -= chunk;
+  }
+}
+
+void LocalSmoother::marginalize_front(std::size_t count) {
   std::vector<const Node*> removed_nodes;
   std::vector<double*> removed_blocks;
   for (std::size_t i = 0; i < count; ++i) {

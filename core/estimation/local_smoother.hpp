@@ -120,6 +120,8 @@ class LocalSmoother {
   bool process_prism(const PrismSample& sample, const Eigen::Matrix3d& R_BO);
   void process_pending();
   void marginalize_old();
+  /// Marginalizes the `count` oldest nodes into the prior (count + 2 <= nodes).
+  void marginalize_front(std::size_t count);
   void reject(RejectReason r) { ++rejected_[static_cast<int>(r)]; }
 
   ImuNoiseParams imu_;

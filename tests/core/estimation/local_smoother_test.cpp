@@ -129,5 +129,54 @@ TEST(LocalSmoother, KeyframeFlightWithTableOneNoise) {
   EXPECT_LT(step_vio_return, 10e-3);
 }
 
+// A caller that fell behind (the service's solver thread on a loaded machine) feeds seconds of samples
+// before the next update: that update must marginalize the whole backlog at a cost linear in it (in
+// chunks; all at once it was a dense eigen-decomposition of the backlog's size, minutes for 8 s and
+// gigabytes beyond, which crashed the service) and leave a window of the usual size that keeps tracking.
+TEST(LocalSmoother, AnUpdateAfterALongBacklogMarginalizesItAndKeepsTracking) {
+  StreamParams streams;
+  streams.duration_s = 16.0;
+  const SyntheticFlight flight({}, {}, streams);
+  const LocalSmootherParams params;
+  LocalSmoother smoother(ImuNoiseParams{}, params, flight.extrinsics());
+  const TimeNs backlog_from = 4 * kNsPerSecond;
+  const TimeNs backlog_to = 12 * kNsPerSecond;
+  TimeNs next_update = params.update_period_ns;
+  int nodes_before_backlog = 0;
+  int nodes_after_backlog = -1;
+  int marginalized_at_once = 0;
+  double error_after_backlog = -1.0;
+  double max_error_after = 0.0;
+  for (const SensorEvent& e : flight.events()) {
+    while (e.arrival_ns >= next_update) {
+      const bool behind = next_update > backlog_from && next_update < backlog_to;
+      if (smoother.initialized() && !behind) {
+        const SolveReport report = smoother.update();
+        const NavState x = smoother.latest();
+        const double err = (x.X_OI.translation() - flight.X_OI(x.t_ns).translation()).norm();
+        if (next_update <= backlog_from) nodes_before_backlog = std::max(nodes_before_backlog, smoother.num_nodes());
+        if (next_update >= backlog_to && nodes_after_backlog < 0) {
+          nodes_after_backlog = smoother.num_nodes();
+          marginalized_at_once = report.marginalized;
+          error_after_backlog = err;
+        }
+        if (next_update >= backlog_to) max_error_after = std::max(max_error_after, err);
+      }
+      next_update += params.update_period_ns;
+    }
+    if (e.kind == SensorEvent::Kind::kImu) smoother.add_imu(e.imu);
+    if (e.kind == SensorEvent::Kind::kVio) smoother.add_vio(e.vio);
+    if (e.kind == SensorEvent::Kind::kPrism) smoother.add_prism(e.prism, flight.X_BO(e.prism.t_ns).rotation());
+  }
+  std::printf("8 s backlog: %d nodes marginalized in one update, window %d nodes after (at most %d before), "
+              "error %.2f mm right after, max %.2f mm after\n",
+              marginalized_at_once, nodes_after_backlog, nodes_before_backlog, error_after_backlog * 1e3,
+              max_error_after * 1e3);
+  EXPECT_GT(marginalized_at_once, 200);  // the backlog really was one update's work
+  EXPECT_LE(nodes_after_backlog, nodes_before_backlog + 2);
+  EXPECT_LT(error_after_backlog, 5e-3);
+  EXPECT_LT(max_error_after, 5e-3);
+}
+
 }  // namespace
 }  // namespace plumbline::estimation
