@@ -133,7 +133,10 @@ std::optional<std::size_t> MissionSequencer::first_pending() const {
 bool MissionSequencer::in_contact() const {
   if (is_contact_phase(phase_)) return true;
   if (phase_ == Phase::kPaused) return paused_in_contact_;
-  if (phase_ == Phase::kFailsafe) return fault_ == Fault::kPrismLost && is_contact_phase(fault_from_);
+  if (phase_ == Phase::kFailsafe && fault_ == Fault::kPrismLost) return is_contact_phase(fault_from_);
+  if (phase_ == Phase::kFailsafe && fault_ == Fault::kEstimatorBehind) {
+    return is_contact_phase(fault_from_) || (fault_from_ == Phase::kPaused && paused_in_contact_);
+  }
   return false;
 }
 
@@ -206,7 +209,36 @@ bool MissionSequencer::check_failsafes(const SequencerInputs& in) {
     enter(Phase::kFailsafe, t, "robot link lost: the robot holds on its own failsafe");
     return true;
   }
-  if (!in.estimator_ok && phase_ != Phase::kLand) {
+  // Estimator behind (a CPU overrun): hold, never mark, and go on when it catches up; land only when it
+  // stays behind. Anything else wrong with it (diverged, failed) lands at once.
+  const bool behind = !in.estimator_ok && in.estimator_behind;
+  if (!behind) behind_since_.reset();
+  if (behind && !behind_since_) behind_since_ = t;
+  if (behind && phase_ != Phase::kLand) {
+    const std::string problem = in.estimator_problem ? in.estimator_problem : "behind";
+    if (t - *behind_since_ > params_.estimator_behind_timeout) {
+      fault_ = Fault::kNone;
+      enter(Phase::kLand, t, "estimator behind for " + seconds(t - *behind_since_) + " (" + problem + "): landing");
+      return true;
+    }
+    if (fault_ == Fault::kEstimatorBehind) return true;
+    // The pen already down at the mark finishes its dot (the mark needs no fresher estimate than the
+    // one that converged); other faults keep their own holds.
+    if (phase_ == Phase::kMark && pen_pressed_at_) return false;
+    if (fault_ != Fault::kNone) return true;
+    fault_ = Fault::kEstimatorBehind;
+    fault_from_ = phase_;
+    enter(Phase::kFailsafe, t, "estimator behind (" + problem + "): holding");
+    return true;
+  }
+  if (fault_ == Fault::kEstimatorBehind) {
+    fault_ = Fault::kNone;
+    if (in.estimator_ok) {
+      enter(fault_from_ == Phase::kMark ? Phase::kNavigate : fault_from_, t, "estimator caught up");
+      return true;
+    }
+  }
+  if (!in.estimator_ok && !behind && phase_ != Phase::kLand) {
     fault_ = Fault::kNone;
     enter(Phase::kLand, t, std::string("estimator unhealthy (") +
                                (in.estimator_problem ? in.estimator_problem : "diverged") + "): landing");

@@ -55,7 +55,7 @@ class MissionSequencer {
   static PolicySet phase_policies(Phase phase, bool in_contact);
 
  private:
-  enum class Fault { kNone, kPrismLost, kVioLost, kRobotLink };
+  enum class Fault { kNone, kPrismLost, kVioLost, kRobotLink, kEstimatorBehind };
 
   void enter(Phase to, TimeNs t_ns, std::string reason);
   bool check_failsafes(const SequencerInputs& in);
@@ -83,6 +83,7 @@ class MissionSequencer {
   bool operator_loss_handled_ = false;
   Phase fault_from_ = Phase::kIdle;
   std::optional<TimeNs> settle_since_;
+  std::optional<TimeNs> behind_since_;    ///< the estimator's solves behind since (any phase)
   std::optional<TimeNs> unloaded_since_;  ///< compression below half the contact threshold since
   std::optional<TimeNs> pen_pressed_at_;
   bool manual_mark_ = false;

@@ -67,6 +67,11 @@ struct SequencerParams {
   TimeNs prism_lost_timeout = 10 * kNsPerSecond;
   TimeNs vio_stale = 300 * kNsPerMillisecond;
   TimeNs vio_lost_timeout = 2 * kNsPerSecond;
+  /// Estimator behind (its newest solve is old and the IMU alone carries the state, a CPU overrun, not
+  /// a divergence): hold and never mark; back where it was when the solves catch up, land after this.
+  /// The IMU alone carries the position to a few centimeters for this long (a 0.01 m/s^2 bias error is
+  /// 12 cm after 5 s); the solver catches up in well under a second once the load is gone.
+  TimeNs estimator_behind_timeout = 5 * kNsPerSecond;
   /// What losing the operator's link during a mission does.
   enum class OperatorLinkLoss { kPauseAndHold, kContinue, kLand };
   OperatorLinkLoss operator_link_loss = OperatorLinkLoss::kPauseAndHold;
@@ -88,6 +93,9 @@ struct SequencerInputs {
   bool estimator_ok = true;   ///< estimator converged and not diverged
   /// Why the estimator is not ok, for the transition's reason (a static string; null: unknown).
   const char* estimator_problem = nullptr;
+  /// Not ok only because the solves are behind (the state is carried by the IMU from an old solve):
+  /// hold, as opposed to a divergence, which lands.
+  bool estimator_behind = false;
   /// The global graph has aligned O with B (X_BO is known, not a guess). Takeoff and the first transit
   /// start on the guess (the climb alone leaves the yaw unobservable; the transit's horizontal motion
   /// aligns it); a point is approached (DEPTH_SERVO) only once aligned.

@@ -98,6 +98,7 @@ const CycleRecord& MissionRuntime::cycle() {
   in.sensors_ok = imu_t_ >= 0 && age(t, imu_t_) < 50 * kNsPerMillisecond && prism_t_ >= 0 && vio_t_ >= 0;
   in.estimator_ok = est.healthy;
   in.estimator_problem = est.problem;
+  in.estimator_behind = est.stale;
   in.global_aligned = est.initialized;
   in.robot_link_ok = robot_link_ok_;
   in.operator_link_ok = operator_link_ok_;

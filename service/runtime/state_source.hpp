@@ -23,6 +23,9 @@ struct StateEstimate {
   bool healthy = true;       ///< converged and not diverged
   /// Why not healthy, for the operator (a static string; null when healthy).
   const char* problem = nullptr;
+  /// Unhealthy only because the newest solve is old (carried by the IMU since): the sequencer holds
+  /// instead of landing.
+  bool stale = false;
   bool initialized = true;   ///< a global alignment exists (X_BO meaningful)
 };
 

@@ -121,6 +121,7 @@ StateEstimate ThreadedEstimatorSource::estimate(TimeNs, const geometry::RigidTra
   if (!s.healthy) return s;
   if (!reached || lag > threading_.max_lag_ns) {
     s.healthy = false;
+    s.stale = true;
     s.problem = "stale: the solver is behind";
   } else if (!nav.X_OI.translation().allFinite() || !nav.v_OI_O.allFinite()) {
     s.healthy = false;

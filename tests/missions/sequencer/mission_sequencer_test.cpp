@@ -174,6 +174,58 @@ TEST(MissionSequencer, EstimatorDivergenceLands) {
   ASSERT_TRUE(run(seq, world, is_over));
 }
 
+// Solves that fall behind (a loaded CPU) are not a divergence: hold, never mark, go on where it was.
+TEST(MissionSequencer, EstimatorBehindHoldsAndGoesOnWhenItCatchesUp) {
+  for (const Phase at : {Phase::kTransit, Phase::kNavigate}) {
+    MissionSequencer seq({}, three_targets());
+    KinematicWorld world;
+    seq.start(0);
+    ASSERT_TRUE(run(seq, world, [at](const MissionSequencer& s) { return s.phase() == at; }));
+    world.extra.estimator_ok = false;
+    world.extra.estimator_behind = true;
+    world.extra.estimator_problem = "stale: the solver is behind";
+    ASSERT_FALSE(run(seq, world, [](const MissionSequencer& s) { return s.phase() != Phase::kFailsafe; }, 2.0));
+    EXPECT_EQ(seq.reason(), "estimator behind (stale: the solver is behind): holding");
+    const SequencerOutputs held = seq.step(world.sense());
+    EXPECT_FALSE(held.pen_extend);
+    if (at == Phase::kNavigate) {
+      // Still against the ceiling: the springs stay loaded, the base follows the end-effector.
+      EXPECT_TRUE(held.policies.on(PolicyId::kSpringLoading));
+      EXPECT_EQ(held.base_goal.mode, BaseGoal::Mode::kNone);
+    } else {
+      EXPECT_EQ(held.base_goal.mode, BaseGoal::Mode::kHold);
+    }
+    world.extra.estimator_ok = true;
+    world.extra.estimator_behind = false;
+    seq.step(world.sense());
+    EXPECT_EQ(seq.phase(), at);
+    EXPECT_EQ(seq.reason(), "estimator caught up");
+    ASSERT_TRUE(run(seq, world, is_over));
+    EXPECT_EQ(seq.phase(), Phase::kDone);
+    EXPECT_EQ(seq.take_marks().size(), 3u) << phase_name(at);
+  }
+}
+
+TEST(MissionSequencer, EstimatorBehindForTooLongLandsOnce) {
+  SequencerParams params;
+  MissionSequencer seq(params, three_targets());
+  KinematicWorld world;
+  seq.start(0);
+  ASSERT_TRUE(run(seq, world, [](const MissionSequencer& s) { return s.phase() == Phase::kTransit; }));
+  world.extra.estimator_ok = false;
+  world.extra.estimator_behind = true;
+  seq.step(world.sense());
+  EXPECT_EQ(seq.phase(), Phase::kFailsafe);
+  ASSERT_TRUE(run(seq, world, [](const MissionSequencer& s) { return s.phase() == Phase::kLand; },
+                  to_seconds(params.estimator_behind_timeout) + 1.0));
+  EXPECT_NE(seq.reason().find("estimator behind for 5.0"), std::string::npos) << seq.reason();
+  ASSERT_TRUE(run(seq, world, is_over));
+  EXPECT_EQ(seq.phase(), Phase::kDone);
+  int lands = 0;
+  for (const Transition& t : seq.take_transitions()) lands += t.to == Phase::kLand ? 1 : 0;
+  EXPECT_EQ(lands, 1);
+}
+
 TEST(MissionSequencer, RobotLinkLossHoldsThenLandsWhenItReturns) {
   MissionSequencer seq({}, three_targets());
   KinematicWorld world;
