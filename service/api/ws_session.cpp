@@ -154,9 +154,8 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
   void do_read() { ws_.async_read(buffer_, beast::bind_front_handler(&WsSession::on_read, shared_from_this())); }
 
   void on_read(beast::error_code ec, std::size_t) {
-    // Closed by the client, too big (Beast has sent 1009 too_big), timed out: the session ends when its
-    // last handler returns.
-    if (ec) return;
+    // Closed by the client, too big (Beast has sent 1009 too_big), timed out: the session ends.
+    if (ec) return end();
     const std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
     if (closing_) return;
@@ -298,12 +297,25 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
   void on_write(beast::error_code ec, std::size_t) {
     account(writing_, -1);
     writing_ = nullptr;
-    if (ec) return;
+    if (ec) return end();
     if (reading_paused_ && replies_.size() < limits_.max_queued_replies) {
       reading_paused_ = false;
       do_read();
     }
     maybe_write();
+  }
+
+  /// The connection is over (its read or a write failed): nothing more is queued or written, the timers
+  /// stop and the socket closes, so the last handler releases the session (and with it the client's
+  /// slot and, for an operator, the operator link). A stream publisher never keeps it alive.
+  void end() {
+    if (ended_) return;
+    ended_ = true;
+    closing_ = true;
+    stream_timer_.cancel();
+    close_timer_.cancel();
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().close(ignored);
   }
 
   void close_with(websocket::close_code code, const std::string& reason) {
@@ -335,6 +347,7 @@ class WsSession : public std::enable_shared_from_this<WsSession>, public StreamS
   SharedText writing_;
   bool reading_paused_ = false;
   bool closing_ = false;
+  bool ended_ = false;
   bool timer_armed_ = false;
   bool operator_ = false;
   net::steady_timer stream_timer_;

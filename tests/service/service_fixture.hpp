@@ -72,6 +72,10 @@ class RecordingMissionControl : public MissionControl {
     std::lock_guard lock(mutex_);
     return operator_links_;
   }
+  void clear_operator_links() {
+    std::lock_guard lock(mutex_);
+    operator_links_.clear();
+  }
 
  private:
   Store& store_;

@@ -183,6 +183,54 @@ TEST_F(WsApiTest, TheRuntimeHearsWhenTheLastOperatorLeaves) {
   EXPECT_EQ(control_->operator_links(), (std::vector<bool>{true, false}));
 }
 
+// An operator whose client goes away (its process exits: TCP FIN, no close frame) while its streams
+// run ends its session at once, not at the idle timeout (10 s here), and the runtime hears the operator
+// left.
+TEST_F(WsApiTest, AnOperatorThatGoesAwayMidStreamEndsItsSession) {
+  for (const char* streams : {"status", "events"}) {
+    restart(base_config());
+    control_->clear_operator_links();
+    hub_.publish_status({{"phase", "NAVIGATE"}, {"n", -1}});
+    auto gone = authenticated(kOperatorToken);
+    ASSERT_EQ(gone->request({{"op", "subscribe"}, {"id", 2}, {"streams", {streams}}, {"rate_hz", 1}})["ok"], true);
+    gone.reset();  // nothing left unread (the current status came before the reply): a FIN, not a reset
+    const auto deadline = std::chrono::steady_clock::now() + 3s;
+    std::size_t sessions = 1;
+    for (int i = 0; std::chrono::steady_clock::now() < deadline && sessions > 0; ++i) {
+      hub_.publish_status({{"phase", "NAVIGATE"}, {"n", i}});
+      if (i % 20 == 0) hub_.publish_event({{"kind", "phase"}, {"n", i}});
+      std::this_thread::sleep_for(5ms);
+      sessions = server_->stats().ws_sessions;
+    }
+    EXPECT_EQ(sessions, 0u) << streams << ": the session outlived its connection";
+    EXPECT_EQ(control_->operator_links(), (std::vector<bool>{true, false})) << streams;
+  }
+}
+
+// A half-open connection (a tablet gone out of range: nothing comes back, not even the answers to the
+// server's pings) ends at the idle timeout, however busy its streams are, and the runtime hears the
+// operator left (the sequencer's operator-link failsafe hangs on it).
+TEST_F(WsApiTest, AHalfOpenOperatorIsDroppedAtTheIdleTimeoutWhileItsStreamsRun) {
+  ServiceConfig config = base_config();
+  config.limits.idle_timeout_s = 1.0;
+  restart(config);
+  auto gone = authenticated(kOperatorToken);
+  ASSERT_EQ(gone->request({{"op", "subscribe"}, {"id", 2}, {"streams", {"status", "events"}}, {"rate_hz", 50}})["ok"],
+            true);
+  ASSERT_EQ(server_->stats().ws_sessions, 1u);
+  // The client reads nothing from here on (so it answers no ping); the service keeps publishing.
+  const auto deadline = std::chrono::steady_clock::now() + 4s;
+  std::size_t sessions = 1;
+  for (int i = 0; std::chrono::steady_clock::now() < deadline && sessions > 0; ++i) {
+    hub_.publish_status({{"phase", "NAVIGATE"}, {"n", i}});
+    if (i % 20 == 0) hub_.publish_event({{"kind", "phase"}, {"n", i}});
+    std::this_thread::sleep_for(5ms);
+    sessions = server_->stats().ws_sessions;
+  }
+  EXPECT_EQ(sessions, 0u) << "the session outlived its connection";
+  EXPECT_EQ(control_->operator_links(), (std::vector<bool>{true, false}));
+}
+
 TEST_F(WsApiTest, RefusesForeignOriginsAndClientsOverTheLimit) {
   EXPECT_THROW(
       {
