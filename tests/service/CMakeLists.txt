@@ -26,6 +26,10 @@ if(TARGET plumbline::service_runtime)
     SOURCES runtime/lockstep_mission_test.cpp
     DEPS plumbline::service_runtime plumbline::scenario_config plumbline::missions_plan)
   target_compile_definitions(service_lockstep_mission_tests PRIVATE PLUMBLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  plumbline_test(NAME service_second_mission_tests LABEL integration
+    SOURCES runtime/second_mission_test.cpp
+    DEPS plumbline::service_runtime plumbline::scenario_config plumbline::missions_plan plumbline::plumbline_config)
+  target_compile_definitions(service_second_mission_tests PRIVATE PLUMBLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   plumbline_test(NAME service_threaded_estimator_tests LABEL integration
     SOURCES runtime/threaded_estimator_source_test.cpp
     DEPS plumbline::service_runtime plumbline_synthetic)
