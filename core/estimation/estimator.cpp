@@ -1,7 +1,14 @@
 #include "core/estimation/estimator.hpp"
 
+#include <stdexcept>
+
 namespace plumbline::estimation {
 namespace {
+
+bool is_finite(const NavState& x) {
+  return x.X_OI.translation().allFinite() && x.X_OI.rotation().allFinite() && x.v_OI_O.allFinite() &&
+         x.bias.accel.allFinite() && x.bias.gyro.allFinite();
+}
 
 // Prism samples wait for the local estimate at their stamp at most this long (bounded queue).
 constexpr std::size_t kMaxPrismForGlobal = 128;
@@ -66,7 +73,15 @@ void Estimator::step(TimeNs now) {
 }
 
 void Estimator::update_local(TimeNs /*now*/) {
+  // A diverged state would reach Ceres as a non-finite parameter block, which Ceres answers with a
+  // fatal check (the process aborts): stop here with an exception the owner can handle instead.
+  if (local_.initialized() && !is_finite(local_.latest())) {
+    throw std::runtime_error("the local estimate is not finite (diverged)");
+  }
   local_solve_ = local_.update();
+  if (local_.initialized() && !is_finite(local_.latest())) {
+    throw std::runtime_error("the local solve gave a non-finite state (diverged)");
+  }
   feed_global();
 }
 
@@ -87,7 +102,12 @@ void Estimator::feed_global() {
   }
 }
 
-void Estimator::update_global(TimeNs /*now*/) { global_solve_ = global_.update(); }
+void Estimator::update_global(TimeNs /*now*/) {
+  global_solve_ = global_.update();
+  if (global_.initialized() && !(global_.X_BO().translation().allFinite() && global_.X_BO().rotation().allFinite())) {
+    throw std::runtime_error("the global solve gave a non-finite X_BO (diverged)");
+  }
+}
 
 EstimatorSnapshot Estimator::snapshot() const {
   EstimatorSnapshot s;

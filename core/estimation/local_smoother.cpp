@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <stdexcept>
 
 #include <ceres/loss_function.h>
 
@@ -134,6 +135,10 @@ LocalSmoother::Node* LocalSmoother::insert_node(TimeNs t) {
   Node* before = std::prev(pos)->get();
   Node* after = pos == nodes_.end() ? nullptr : pos->get();
   const NavState s = propagate_to(node_state(*before), t);
+  // Ceres aborts the process on a non-finite parameter block: a diverged window stops here instead.
+  if (!(s.X_OI.translation().allFinite() && s.X_OI.rotation().allFinite() && s.v_OI_O.allFinite())) {
+    throw std::runtime_error("local smoother: a new node's state is not finite (diverged)");
+  }
   pose_to_block(s.X_OI, raw->pose);
   Eigen::Map<Eigen::Vector3d>(raw->vel) = s.v_OI_O;
   std::copy(before->bias, before->bias + kBiasSize, raw->bias);

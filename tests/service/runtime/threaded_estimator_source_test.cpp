@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -195,6 +196,27 @@ TEST(ThreadedEstimatorSource, FreeRunningItTracksTheLockStepSource) {
   EXPECT_LT(median_mm, 0.5);
   EXPECT_LT(p90_mm, 1.0);
   EXPECT_LT(worst_mm, 3.0);
+}
+
+// A diverging estimator (here driven to it by a corrupt IMU sample, infinite, which the estimator takes
+// as it comes) must not take the service with it: Ceres aborts the process on a non-finite parameter block,
+// so the estimator stops at its finiteness checks with an exception, the solver thread reports the
+// failure, and the state is unhealthy ("the estimator failed": the sequencer lands).
+TEST(ThreadedEstimatorSource, ADivergingEstimatorFailsWithoutTakingTheProcessDown) {
+  const SyntheticFlight flight = make_flight(8.0);
+  ThreadedEstimatorSource threaded(estimation::EstimatorParams{}, flight.extrinsics());
+  int n = 0;
+  for_each_batch(flight, [&](const drivers::SensorBatch& batch) {
+    drivers::SensorBatch b = batch;
+    if (++n == 1000) b.imu.back().accel_I.x() = std::numeric_limits<double>::infinity();
+    threaded.add(b);
+    threaded.flush();
+  });
+  const StateEstimate s = threaded.estimate(0, kX_ST);
+  EXPECT_FALSE(s.healthy);
+  ASSERT_NE(s.problem, nullptr);
+  EXPECT_STREQ(s.problem, "the estimator failed");
+  EXPECT_NE(threaded.stats().failure.find("not finite"), std::string::npos) << threaded.stats().failure;
 }
 
 }  // namespace
