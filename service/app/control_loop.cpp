@@ -204,7 +204,30 @@ void ControlLoop::collect_changes() {
   }
 }
 
+void ControlLoop::watch_estimator(const runtime::CycleRecord& record) {
+  const runtime::StateEstimate& s = record.state;
+  if (s.healthy) {
+    last_good_yaw_BI_ = geometry::yaw_of((s.X_BO * s.X_OI).rotation());
+    estimator_bad_since_ = -1;
+    return;
+  }
+  const missions::Phase phase = record.sequencer.phase;
+  const bool on_ground = (phase == missions::Phase::kIdle || phase == missions::Phase::kDone) && warmup_cycles_ == 0;
+  const bool broken = !s.stale && s.initialized && s.problem != nullptr;
+  if (!on_ground || !broken) {
+    estimator_bad_since_ = -1;
+    return;
+  }
+  if (estimator_bad_since_ < 0) estimator_bad_since_ = record.t_ns;
+  if (record.t_ns - estimator_bad_since_ < params_.estimator_restart_after_ns) return;
+  spdlog::warn("estimator unhealthy on the ground ({}): started over, heading guess {:.1f} deg", s.problem,
+               last_good_yaw_BI_ * 180.0 / M_PI);
+  state_.restart(last_good_yaw_BI_);
+  estimator_bad_since_ = -1;
+}
+
 void ControlLoop::after_cycle(const runtime::CycleRecord& record, bool robot_alive) {
+  watch_estimator(record);
   update_snapshot(record, robot_alive);
   // After the snapshot: the status published for a change shows the cycle that made it.
   collect_changes();

@@ -49,6 +49,10 @@ struct ControlLoopParams {
   /// Cycles a new mission's runtime watches the robot before its start (0.2 s at 200 Hz: the spring tare
   /// and home, as the lock-step runner's 20 cycles before the start).
   int warmup_cycles = 40;
+  /// A diverged or failed estimator (not one merely behind) with the robot on the ground (no mission
+  /// flying) is started over after this long [ns], with the last healthy heading as its guess: a rest
+  /// after a bad flight does not need a service restart.
+  TimeNs estimator_restart_after_ns = 2 * kNsPerSecond;
 };
 
 class ControlLoop final : public MissionControl {
@@ -125,6 +129,7 @@ class ControlLoop final : public MissionControl {
   void control_main();
   void serve_requests();
   missions::CommandResult serve(Request& request);
+  void watch_estimator(const runtime::CycleRecord& record);
   void after_cycle(const runtime::CycleRecord& record, bool robot_alive);
   void update_snapshot(const runtime::CycleRecord& record, bool robot_alive);
   void collect_changes();
@@ -155,6 +160,9 @@ class ControlLoop final : public MissionControl {
   std::chrono::steady_clock::time_point last_cycle_start_{};
   bool aborted_by_operator_ = false;
   int warmup_cycles_ = 0;  // cycles left before the new runtime's start()
+  // watch_estimator (control thread).
+  TimeNs estimator_bad_since_ = -1;
+  double last_good_yaw_BI_ = 0.0;
 
   std::atomic<std::int64_t> mission_id_{0};
   std::atomic<bool> mission_active_{false};

@@ -37,6 +37,9 @@ class StateSource {
   /// The state at sensor time `t_ns` (propagated to it); `X_ST` is the latest tool pose, for the pen
   /// tip's uncertainty.
   virtual StateEstimate estimate(TimeNs t_ns, const geometry::RigidTransform& X_ST) = 0;
+  /// Starts the estimate over (a diverged or failed estimator, on the ground), `yaw_BI` the heading guess
+  /// until it is aligned again. Sources that cannot diverge (ground truth) ignore it.
+  virtual void restart(double /*yaw_BI*/) {}
 };
 
 }  // namespace plumbline::runtime

@@ -42,7 +42,10 @@ ThreadedEstimatorSource::ThreadedEstimatorSource(const estimation::EstimatorPara
                                                  const geometry::RobotExtrinsics& extrinsics,
                                                  ThreadedEstimatorParams threading, EstimatorSourceParams limits)
     : threading_(threading),
-      inner_(params, extrinsics, limits),
+      params_(params),
+      extrinsics_(extrinsics),
+      limits_(limits),
+      inner_(std::make_unique<EstimatorStateSource>(params, extrinsics, limits)),
       imu_(threading.imu_history, params.imu.gravity) {
   reserve(staged_, threading_.reserve_samples);
   reserve(inbox_, threading_.reserve_samples);
@@ -66,7 +69,7 @@ void ThreadedEstimatorSource::set_heading_guess(double yaw_BI) {
   // Before the first sample the solver has nothing to do and does not touch inner_; take the inbox lock
   // so the write is ordered before the solver's next read.
   std::lock_guard lock(inbox_mutex_);
-  inner_.set_heading_guess(yaw_BI);
+  inner_->set_heading_guess(yaw_BI);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -130,6 +133,17 @@ StateEstimate ThreadedEstimatorSource::estimate(TimeNs, const geometry::RigidTra
   return s;
 }
 
+void ThreadedEstimatorSource::restart(double yaw_BI) {
+  {
+    std::lock_guard lock(inbox_mutex_);
+    restart_ = true;
+    restart_yaw_ = yaw_BI;
+    ++inbox_batches_;  // wakes the solver even with nothing staged
+    handed_over_ = inbox_batches_;
+  }
+  inbox_cv_.notify_one();
+}
+
 void ThreadedEstimatorSource::flush() {
   hand_over(true);
   std::unique_lock lock(published_mutex_);
@@ -150,7 +164,9 @@ void ThreadedEstimatorSource::solver_main() {
   reserve(work, threading_.reserve_samples);
   geometry::RigidTransform X_ST;
   std::uint64_t taken = 0;
-  bool failed = false;  // the estimator threw: it solves no more, flush() is still answered
+  bool failed = false;  // the estimator threw: it solves no more (until a restart), flush() is still answered
+  bool restart = false;
+  double restart_yaw = 0.0;
   for (;;) {
     {
       std::unique_lock lock(inbox_mutex_);
@@ -160,6 +176,17 @@ void ThreadedEstimatorSource::solver_main() {
       std::swap(work, inbox_);
       X_ST = inbox_X_ST_;
       taken = inbox_batches_;
+      restart = restart_;
+      restart_ = false;
+      restart_yaw = restart_yaw_;
+    }
+    if (restart) {
+      inner_ = std::make_unique<EstimatorStateSource>(params_, extrinsics_, limits_);
+      inner_->set_heading_guess(restart_yaw);
+      failed = false;
+      std::lock_guard lock(published_mutex_);
+      stats_.failure.clear();
+      ++stats_.restarts;
     }
     if (failed) {
       {
@@ -174,9 +201,9 @@ void ThreadedEstimatorSource::solver_main() {
     p.batch = taken;
     std::string failure;
     try {
-      inner_.add(work);
-      const auto nav = inner_.nav_state();
-      p.estimate = inner_.estimate(nav ? nav->t_ns : 0, X_ST);
+      inner_->add(work);
+      const auto nav = inner_->nav_state();
+      p.estimate = inner_->estimate(nav ? nav->t_ns : 0, X_ST);
       if (nav) {
         p.nav = *nav;
         p.has_nav = true;

@@ -56,6 +56,7 @@ struct SolverStats {
   TimeNs published_t_ns = -1;     ///< stamp of the newest published estimate
   double busy_seconds = 0.0;      ///< wall time spent in add() and estimate() of the inner source
   std::string failure;            ///< what the estimator threw, if it did (it then solves no more)
+  std::uint64_t restarts = 0;     ///< times the estimator was started over (restart())
 };
 
 class ThreadedEstimatorSource final : public StateSource {
@@ -72,6 +73,10 @@ class ThreadedEstimatorSource final : public StateSource {
   // Control thread.
   void add(const drivers::SensorBatch& batch) override;
   StateEstimate estimate(TimeNs t_ns, const geometry::RigidTransform& X_ST) override;
+
+  /// Starts the estimator over with the samples from the next batch on, `yaw_BI` the heading guess until
+  /// the next alignment (a diverged or failed estimator on the ground; the control thread never waits).
+  void restart(double yaw_BI) override;
 
   /// Hands over whatever is staged and waits until the solver has processed and published it (tests,
   /// and a clean stop). Called from the control thread or while it is idle.
@@ -90,7 +95,10 @@ class ThreadedEstimatorSource final : public StateSource {
   void hand_over(bool wait_for_lock);
 
   ThreadedEstimatorParams threading_;
-  EstimatorStateSource inner_;  // solver thread only (after construction)
+  estimation::EstimatorParams params_;
+  geometry::RobotExtrinsics extrinsics_;
+  EstimatorSourceParams limits_;
+  std::unique_ptr<EstimatorStateSource> inner_;  // solver thread only (after construction)
 
   // Control thread only.
   drivers::SensorBatch staged_;
@@ -107,6 +115,8 @@ class ThreadedEstimatorSource final : public StateSource {
   geometry::RigidTransform inbox_X_ST_;
   std::uint64_t inbox_batches_ = 0;
   bool stop_ = false;
+  bool restart_ = false;  // start over before the next batch, with restart_yaw_ as the heading guess
+  double restart_yaw_ = 0.0;
 
   // Published: solver -> control thread.
   mutable std::mutex published_mutex_;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <numbers>
@@ -140,7 +141,7 @@ class ControlLoopTest : public ::testing::Test {
   StreamHub hub_;
   std::shared_ptr<EventLog> log_ = std::make_shared<EventLog>();
   std::unique_ptr<SteppedMockRobot> robot_;
-  std::unique_ptr<runtime::PerfectStateSource> state_;
+  std::unique_ptr<runtime::StateSource> state_;
   std::unique_ptr<ControlLoop> loop_;
 };
 
@@ -351,6 +352,55 @@ TEST_F(ControlLoopTest, StreamsShowTheStationEverySensorsRateAndThePoliciesTheOp
   EXPECT_EQ(loop_->snapshot().policies_forced_off.on(missions::PolicyId::kDepthServoing), true);
   ASSERT_TRUE(loop_->set_policy(missions::PolicyId::kDepthServoing, true).ok);
   ASSERT_TRUE(wait_for([&] { return depth_servoing()["forced_off"] == false; }, std::chrono::seconds(5)));
+}
+
+// The truth, until told to diverge; restart() heals it (a fresh estimator) and is counted.
+class DivergingStateSource final : public runtime::StateSource {
+ public:
+  explicit DivergingStateSource(drivers::sim::MockRobot& robot) : truth_(robot) {}
+  void add(const drivers::SensorBatch& batch) override { truth_.add(batch); }
+  runtime::StateEstimate estimate(TimeNs t_ns, const geometry::RigidTransform& X_ST) override {
+    runtime::StateEstimate s = truth_.estimate(t_ns, X_ST);
+    if (diverged_.load()) {
+      s.healthy = false;
+      s.problem = "diverged: speed beyond the limit";
+    }
+    return s;
+  }
+  void restart(double yaw_BI) override {
+    diverged_.store(false);
+    restart_yaw_.store(yaw_BI);
+    restarts_.fetch_add(1);
+  }
+  std::atomic<bool> diverged_{false};
+  std::atomic<int> restarts_{0};
+  std::atomic<double> restart_yaw_{0.0};
+
+ private:
+  runtime::PerfectStateSource truth_;
+};
+
+TEST_F(ControlLoopTest, ADivergedEstimatorOnTheGroundIsStartedOverWithTheLastHeading) {
+  loop_->stop();
+  loop_.reset();
+  auto diverging = std::make_unique<DivergingStateSource>(robot_->robot);
+  DivergingStateSource& source = *diverging;
+  state_ = std::move(diverging);
+  make_loop();
+  const auto t_of = [&] { return loop_->snapshot().t_ns; };
+  ASSERT_TRUE(wait_for([&] { return t_of() > kNsPerSecond; }, std::chrono::seconds(30)));
+  source.diverged_.store(true);
+  const TimeNs diverged_at = t_of();
+  ASSERT_TRUE(wait_for([&] { return source.restarts_.load() > 0; }, std::chrono::seconds(30)));
+  const TimeNs restarted_at = t_of();
+  // The restart delay after it diverged (2 s of sensor time; the loop runs faster than the test polls),
+  // once, with the robot's heading (it stands on its legs within a fraction of a degree of its placement).
+  EXPECT_GE(restarted_at - diverged_at, 2 * kNsPerSecond);
+  EXPECT_LT(restarted_at - diverged_at, 6 * kNsPerSecond);
+  EXPECT_NEAR(source.restart_yaw_.load(), robot_->robot.scenario().start.yaw, 0.01);
+  ASSERT_TRUE(wait_for([&] { return t_of() > restarted_at + 3 * kNsPerSecond; }, std::chrono::seconds(30)));
+  EXPECT_EQ(source.restarts_.load(), 1);
+  EXPECT_TRUE(loop_->snapshot().estimator_healthy);
 }
 
 }  // namespace

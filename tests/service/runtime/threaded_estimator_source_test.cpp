@@ -219,5 +219,28 @@ TEST(ThreadedEstimatorSource, ADivergingEstimatorFailsWithoutTakingTheProcessDow
   EXPECT_NE(threaded.stats().failure.find("not finite"), std::string::npos) << threaded.stats().failure;
 }
 
+// After a failure, restart() starts a fresh estimator on the samples that follow: healthy again.
+TEST(ThreadedEstimatorSource, ARestartAfterAFailureIsHealthyAgain) {
+  const SyntheticFlight flight = make_flight(8.0);
+  ThreadedEstimatorSource threaded(estimation::EstimatorParams{}, flight.extrinsics());
+  int n = 0;
+  bool failed_before_restart = false;
+  for_each_batch(flight, [&](const drivers::SensorBatch& batch) {
+    drivers::SensorBatch b = batch;
+    if (++n == 100) b.imu.back().accel_I.x() = std::numeric_limits<double>::infinity();
+    if (n == 300) {
+      failed_before_restart = !threaded.stats().failure.empty();
+      threaded.restart(0.3);
+    }
+    threaded.add(b);
+    threaded.flush();
+  });
+  EXPECT_TRUE(failed_before_restart);
+  const StateEstimate s = threaded.estimate(0, kX_ST);
+  EXPECT_TRUE(s.healthy) << (s.problem ? s.problem : "");
+  EXPECT_EQ(threaded.stats().restarts, 1u);
+  EXPECT_TRUE(threaded.stats().failure.empty());
+}
+
 }  // namespace
 }  // namespace plumbline::runtime
