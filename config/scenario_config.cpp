@@ -251,6 +251,16 @@ nlohmann::json resolve(const std::string& file, int depth) {
   if (!f.has("extends")) return json;
   const std::filesystem::path base = std::filesystem::path(file).parent_path() / f.string("extends");
   nlohmann::json merged = resolve(base.string(), depth + 1);
+  // A file the base names is relative to the base: restated relative to this file, so a scenario that
+  // extends one in another folder (a test's, a user's) finds the base's robot configuration.
+  if (!json.contains("robot_config") && merged.contains("robot_config") && merged["robot_config"].is_string()) {
+    const std::filesystem::path named(merged["robot_config"].get<std::string>());
+    if (named.is_relative()) {
+      namespace fs = std::filesystem;
+      const fs::path target = fs::absolute(base.parent_path() / named).lexically_normal();
+      merged["robot_config"] = target.lexically_relative(fs::absolute(fs::path(file)).parent_path().lexically_normal()).string();
+    }
+  }
   json.erase("extends");
   merged.merge_patch(json);
   return merged;

@@ -93,6 +93,25 @@ TEST(ScenarioConfig, ExtendsChangesOnlyWhatItStates) {
   EXPECT_EQ(load_scenario(kDir + "uneven_ceiling.json").ceiling.waves.size(), 3u);
 }
 
+// A scenario in another folder (a test's, a user's) that extends one of ours by its path finds the
+// robot configuration the base names relative to itself.
+TEST(ScenarioConfig, ExtendingFromAnotherFolderKeepsTheBasesRobotConfiguration) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "scenario_elsewhere";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "depth_dropout.json";
+  std::ofstream(file) << nlohmann::json{{"extends", std::filesystem::absolute(kDir + "default.json").string()},
+                                        {"name", "elsewhere"},
+                                        {"sensors", {{"depth", {{"timing", {{"dropouts_s", {{4.0, 9.0}}}}}}}}}}
+                             .dump();
+  const drivers::sim::Scenario s = load_scenario(file.string());
+  const drivers::sim::Scenario base = load_scenario(kDir + "default.json");
+  EXPECT_EQ(s.name, "elsewhere");
+  ASSERT_EQ(s.sensors.depth.timing.dropouts.size(), 1u);
+  EXPECT_EQ(s.cad_extrinsics.p_IP, base.cad_extrinsics.p_IP);
+  EXPECT_EQ(s.cad_extrinsics.X_IV.translation(), base.cad_extrinsics.X_IV.translation());
+  std::filesystem::remove_all(dir);
+}
+
 class BrokenScenario : public ::testing::Test {
  protected:
   // One file per test case outside the source tree: CTest runs the cases as parallel processes.
