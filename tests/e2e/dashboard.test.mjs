@@ -6,6 +6,7 @@
 // both pages. Screenshots go to $PLUMBLINE_E2E_OUT (the build folder).
 
 import assert from "node:assert/strict";
+import fs from "node:fs";
 import path from "node:path";
 import { after, before, describe, test } from "node:test";
 
@@ -278,5 +279,46 @@ describe("dashboard against the service and the mock robot", () => {
     const overflow = await viewer.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 0, `the page is ${overflow} px wider than a tablet in portrait`);
     await browser.screenshot(viewer, "10-tablet-portrait.png");
+  });
+});
+
+// A scripted dropout (the depth camera out from 4 s of sensor time on, scenario written here) is shown as
+// a dropout in the sensor table and shaded in the estimator's chart, while the other sensors stay ok.
+describe("a scripted sensor dropout on the dashboard", () => {
+  const dropoutOut = path.join(out, "dropout");
+  const scenario = path.join(dropoutOut, "depth-dropout.json");
+  let dropoutStack, dropoutBrowser;
+
+  before(async () => {
+    fs.mkdirSync(dropoutOut, { recursive: true });
+    fs.writeFileSync(scenario, JSON.stringify({
+      extends: path.join(source, "missions", "scenarios", "default.json"),
+      name: "e2e-depth-dropout",
+      sensors: { depth: { timing: { dropouts_s: [[4.0, 100000.0]] } } },
+    }, null, 2));
+    dropoutStack = new Stack({ out: dropoutOut, speed: Number(process.env.PLUMBLINE_E2E_SPEED ?? 2), scenario });
+    await dropoutStack.start();
+    dropoutBrowser = new Browser({ out: dropoutOut });
+    await dropoutBrowser.start();
+  });
+
+  after(async () => {
+    await dropoutBrowser?.stop();
+    await dropoutStack?.stop();
+  });
+
+  test("the depth camera's dropout is shown and shaded, the other sensors are not", async () => {
+    const page = await dropoutBrowser.open("viewer", `${dropoutStack.url}/#token=${kViewer}`);
+    await page.waitForFunction(() => document.querySelector('[data-testid="sensors"] tbody tr[data-sensor="depth"]')
+      ?.querySelector("[data-role=ok]")?.textContent === "dropout", null, { timeout: 20000 });
+    await page.waitForFunction(() => (document.querySelector("#estimator-chart").dataset.dropouts ?? "")
+      .split(",").includes("depth"), null, { timeout: 5000 });
+    const rows = await sensorRows(page);
+    console.log(`# sensors shown: ${Object.entries(rows).map(([k, r]) => `${k} ${r.rate} ${r.age} ${r.ok}`).join("; ")}`);
+    for (const name of ["imu", "prism", "tool"]) assert.equal(rows[name]?.ok, "ok", `${name}: ${JSON.stringify(rows[name])}`);
+    const shaded = (await page.locator("#estimator-chart").getAttribute("data-dropouts") ?? "").split(",");
+    assert.ok(!shaded.includes("imu") && !shaded.includes("prism"), `shaded: ${shaded}`);
+    await dropoutBrowser.screenshot(page, "11-depth-dropout.png");
+    assert.deepEqual(dropoutBrowser.errors, [], `console errors: ${JSON.stringify(dropoutBrowser.errors)}`);
   });
 });
