@@ -212,6 +212,11 @@ describe("dashboard against the service and the mock robot", () => {
     console.log(`# phases shown: ${phases.join(" -> ")}`);
     assert.ok(phases.length >= 4, `the phase did not change live: ${phases.join(", ")}`);
     assert.ok(phases.includes("PAUSED"));
+    // Never an older phase after a newer one (a start's PREFLIGHT and TAKEOFF come in one status and then
+    // as two events: the events are history by then).
+    if (phases.includes("TAKEOFF")) {
+      assert.ok(phases.lastIndexOf("PREFLIGHT") < phases.indexOf("TAKEOFF"), `PREFLIGHT after TAKEOFF: ${phases.join(", ")}`);
+    }
     // The charts went on updating through it all.
     assert.ok(await samples(operator, "prism_tracking") > c0, "the charts stopped");
     // The operator forces a policy off: both pages show it forced off, with the operator's switch off;

@@ -67,6 +67,9 @@ class Dashboard {
     this.role_ = null;
     this.status_ = null;
     this.phase_ = null;
+    // Sensor time [ns] of the newest status: a phase event older than it is history (the log keeps it),
+    // not the phase now (a start's PREFLIGHT and TAKEOFF land in one status, then come as two events).
+    this.statusT_ = null;
     this.missionId_ = null;
     this.visited_ = new Set();
     this.lastDataAt_ = 0;
@@ -177,6 +180,7 @@ class Dashboard {
 
   async onOnline_(role) {
     sessionStorage.setItem("plumbline.token", this.token_);
+    this.statusT_ = null;  // a service started again may count sensor time afresh
     this.linkLostLogged_ = false;
     $("btn-logout").hidden = false;
     this.setRole_(role);
@@ -224,6 +228,7 @@ class Dashboard {
     if (s.mission_id !== undefined && s.mission_id !== null && s.mission_id !== this.missionId_) {
       this.setMission_(s.mission_id);
     }
+    if (typeof s.t === "number") this.statusT_ = s.t;
     if (typeof s.reason === "string" && s.reason) this.setReason_(s.reason);
     if (s.phase) this.setPhase_(s.phase);
     this.showProgress_(s.progress, s.target);
@@ -288,9 +293,11 @@ class Dashboard {
       this.setMission_(ev.mission_id);
     }
     if (ev.kind === "phase") {
-      if (ev.reason) this.setReason_(ev.reason);
+      const current = this.statusT_ === null || typeof ev.t !== "number" || ev.t >= this.statusT_;
       if (ev.from) this.visited_.add(ev.from);
-      if (ev.to) this.setPhase_(ev.to);
+      if (current && ev.reason) this.setReason_(ev.reason);
+      if (current && ev.to) this.setPhase_(ev.to);
+      if (!current && ev.to) this.visited_.add(ev.to);
       this.scheduleReport_();
     } else if (ev.kind === "mark" || ev.kind === "target" || ev.kind === "mission") {
       this.applyToMap_(ev);
