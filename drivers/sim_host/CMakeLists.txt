@@ -3,7 +3,7 @@
 plumbline_module(NAME drivers_sim_host
   SOURCES service_loss_failsafe.cpp mock_robot_process.cpp
   PUBLIC_DEPS plumbline::drivers_sim plumbline::drivers_dds
-  PRIVATE_DEPS plumbline::scenario_config nlohmann_json::nlohmann_json spdlog::spdlog)
+  PRIVATE_DEPS plumbline::scenario_config plumbline::drivers_realtime nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(plumbline-mock-robot main.cpp)
 target_link_libraries(plumbline-mock-robot PRIVATE plumbline::drivers_sim_host CLI11::CLI11 spdlog::spdlog

@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   app.add_option("--marks-out", o.marks_file, "append every true pen mark to this file (JSON lines)");
   app.add_option("--max-time", o.max_time, "stop after this much sensor time [s] (0: until stopped)")
       ->capture_default_str();
+  app.add_option("--realtime-priority", o.realtime_priority,
+                 "SCHED_FIFO priority of the paced loop (0: normal scheduling)")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
   if (*seed_option) o.seed = seed;
   o.failsafe.action = on_loss == "hold" ? ServiceLossAction::kHold : ServiceLossAction::kLand;

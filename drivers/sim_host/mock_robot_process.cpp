@@ -10,6 +10,7 @@
 #include "config/scenario_config.hpp"
 #include "drivers/dds/dds_robot_host.hpp"
 #include "drivers/sim/mock_robot.hpp"
+#include "drivers/realtime/realtime_priority.hpp"
 #include "drivers/sim_host/wall_clock_pacer.hpp"
 
 namespace plumbline::drivers::sim_host {
@@ -50,6 +51,14 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
   spdlog::info("mock robot '{}' (seed {}) on DDS domain {} at {}x real time; on service loss: {}", scenario.name,
                scenario.seed, options.domain_id, options.speed, service_loss_action_name(options.failsafe.action));
 
+  if (options.realtime_priority > 0) {
+    const std::string refused = make_this_thread_realtime(options.realtime_priority);
+    if (refused.empty()) {
+      spdlog::info("paced loop at real-time priority {} (SCHED_FIFO)", options.realtime_priority);
+    } else {
+      spdlog::warn("paced loop at normal priority: {}", refused);
+    }
+  }
   WallClockPacer pacer(options.speed);
   pacer.start(robot.now());
   const TimeNs end = options.max_time > 0.0 ? robot.now() + from_seconds(options.max_time) : -1;

@@ -28,6 +28,9 @@ struct MockRobotProcessOptions {
   std::string marks_file;
   /// Stop after this much sensor time [s] (0: run until stopped).
   double max_time = 0.0;
+  /// SCHED_FIFO priority of the paced loop, as a robot's own sensor and actuator loop would run (0:
+  /// normal scheduling; refused, it runs on normally).
+  int realtime_priority = 20;
 };
 
 struct MockRobotProcessStats {

@@ -4,7 +4,7 @@
 plumbline_module(NAME service_app
   SOURCES runtime_config.cpp stream_messages.cpp control_loop.cpp
   PUBLIC_DEPS plumbline::service_api plumbline::service_runtime plumbline::service_store
-  PRIVATE_DEPS plumbline::plumbline_config spdlog::spdlog Threads::Threads)
+  PRIVATE_DEPS plumbline::plumbline_config plumbline::drivers_realtime spdlog::spdlog Threads::Threads)
 
 # The process needs the estimator as the runtime's state source (service/runtime/estimator_state_source.hpp).
 if(EXISTS ${CMAKE_SOURCE_DIR}/service/runtime/estimator_state_source.hpp)

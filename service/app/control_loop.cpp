@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/geometry/so3.hpp"
+#include "drivers/realtime/realtime_priority.hpp"
 #include "service/api/api_resources.hpp"
 #include "service/app/stream_messages.hpp"
 #include "service/runtime/lockstep_mission.hpp"
@@ -75,6 +76,14 @@ void ControlLoop::stop() {
 // Control thread
 
 void ControlLoop::control_main() {
+  if (params_.realtime_priority > 0) {
+    const std::string refused = drivers::make_this_thread_realtime(params_.realtime_priority);
+    if (refused.empty()) {
+      spdlog::info("control thread at real-time priority {} (SCHED_FIFO)", params_.realtime_priority);
+    } else {
+      spdlog::warn("control thread at normal priority: {}", refused);
+    }
+  }
   TimeNs last_t = robot_.now();
   bool last_cycle_timed = false;
   while (running_.load(std::memory_order_relaxed)) {

@@ -53,6 +53,8 @@ struct ControlLoopParams {
   /// flying) is started over after this long [ns], with the last healthy heading as its guess: a rest
   /// after a bad flight does not need a service restart.
   TimeNs estimator_restart_after_ns = 2 * kNsPerSecond;
+  /// SCHED_FIFO priority of the control thread (0: normal); refused (no privilege), it runs on normally.
+  int realtime_priority = 0;
 };
 
 class ControlLoop final : public MissionControl {

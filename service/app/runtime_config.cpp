@@ -1,5 +1,6 @@
 #include "service/app/runtime_config.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "config/json_fields.hpp"
@@ -50,6 +51,9 @@ RuntimeConfig runtime_config_from_json(const nlohmann::json& json, const std::st
     if (!std::isfinite(c.placement_yaw)) f.fail("placement_yaw_deg", "must be a finite angle");
     c.publish_rate_hz = f.number("publish_rate_hz", c.publish_rate_hz);
     if (!(c.publish_rate_hz > 0.0) || c.publish_rate_hz > 200.0) f.fail("publish_rate_hz", "must be in (0, 200]");
+    const double rt = f.number("control_realtime_priority", c.control_realtime_priority);
+    if (!(rt >= 0.0 && rt <= 99.0) || rt != std::floor(rt)) f.fail("control_realtime_priority", "must be an integer in [0, 99]");
+    c.control_realtime_priority = static_cast<int>(rt);
   }
   if (root.has("shutdown")) {
     const JsonFields f = root.object("shutdown");

@@ -35,6 +35,8 @@ struct RuntimeConfig {
   /// horizontal motion), the estimate's X_BO is built from it and the first prism measurement.
   double placement_yaw = 135.0 * M_PI / 180.0;
   double publish_rate_hz = 50.0;                  ///< status and telemetry into the stream hub (SPEC 8's max)
+  /// SCHED_FIFO priority of the 200 Hz control thread (0: normal scheduling; drivers/realtime).
+  int control_realtime_priority = 20;
   /// kHold pauses the mission (it stays resumable; the robot's own failsafe lands it once the service
   /// is gone); kLand lands it and waits up to land_timeout.
   StopAction on_stop = StopAction::kHold;

@@ -34,6 +34,7 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
   params.runtime.navigation = config::load_navigation_params(runtime_config.policies_file);
   params.runtime.p_B_station = runtime_config.p_B_station;
   params.publish_rate_hz = runtime_config.publish_rate_hz;
+  params.realtime_priority = runtime_config.control_realtime_priority;
   const estimation::EstimatorParams estimator_params = config::load_estimator_params(runtime_config.estimator_file);
 
   std::unique_ptr<Store> store = Store::open(config.data_dir);

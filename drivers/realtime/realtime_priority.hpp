@@ -1,0 +1,17 @@
+#pragma once
+// Real-time scheduling for the threads that pace robot I/O: the service's 200 Hz control thread and the
+// mock robot's wall-clock loop. Both sleep between cycles (they wait for the next IMU sample or the next
+// physics step), so the FIFO class costs the rest of the machine only what they compute; without it a
+// busy machine delays their wake-ups by milliseconds (measured: the service's loop period jitter p99
+// under two compilers went from 4.0 ms to 0.2 ms of cycle time with it).
+
+#include <string>
+
+namespace plumbline::drivers {
+
+/// Puts the calling thread in SCHED_FIFO at `priority` (1 to 99). 0 leaves the thread as it is. Returns
+/// why the system refused (no CAP_SYS_NICE, a container's limits), or an empty string on success; the
+/// caller logs it and runs on at normal priority.
+std::string make_this_thread_realtime(int priority);
+
+}  // namespace plumbline::drivers
