@@ -2,7 +2,9 @@
 // covariance against a Monte Carlo estimate.
 #include "core/estimation/imu_preintegration.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +18,8 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 constexpr double kDt = 0.005;
+
+double symmetry_gap(const Matrix15& P) { return (P - P.transpose()).cwiseAbs().maxCoeff(); }
 
 ImuNoiseParams noise_free() {
   ImuNoiseParams p;
@@ -114,6 +118,102 @@ TEST(ImuPreintegration, BiasJacobiansMatchReintegrationToFirstOrder) {
     // And the correction itself is significant (the test could fail without the Jacobians).
     EXPECT_GT((pre.delta_v() - re.delta_v()).norm(), 1e-2 * eps);
   }
+}
+
+// The reference the structured propagation (3 x 3 blocks) must equal: one dense step of the header's
+// formulas, Sigma <- F Sigma F^T + G Q G^T with the full 15 x 15 F and 15 x 15 G Q G^T, and the bias
+// Jacobians' recursions as written in Forster Appendix B, all from the increments before the step.
+struct DenseReference {
+  Matrix15 P = Matrix15::Zero();
+  Matrix3d dR_dbg = Matrix3d::Zero();
+  Matrix3d dv_dba = Matrix3d::Zero();
+  Matrix3d dv_dbg = Matrix3d::Zero();
+  Matrix3d dp_dba = Matrix3d::Zero();
+  Matrix3d dp_dbg = Matrix3d::Zero();
+
+  void step(const ImuNoiseParams& noise, const ImuBias& bias_bar, const Matrix3d& dR, const Vector3d& acc,
+            const Vector3d& gyr, double dt) {
+    using geometry::hat;
+    const double dt2 = dt * dt;
+    const Vector3d a = acc - bias_bar.accel;
+    const Vector3d phi = (gyr - bias_bar.gyro) * dt;
+    const Matrix3d dR_step = geometry::exp_so3(phi);
+    const Matrix3d Jr = geometry::right_jacobian_so3(phi);
+    const Matrix3d H1 = geometry::left_jacobian_so3(phi);
+    const Matrix3d H2 = double_integral_so3(phi);
+    const Matrix3d dR_H1 = dR * H1;
+    const Matrix3d dR_H2 = dR * H2;
+    const Matrix3d dR_hat_a1 = dR * hat(H1 * a);
+    const Matrix3d dR_hat_a2 = dR * hat(H2 * a);
+    Matrix15 F = Matrix15::Identity();
+    F.block<3, 3>(0, 0) = dR_step.transpose();
+    F.block<3, 3>(3, 0) = -dR_hat_a1 * dt;
+    F.block<3, 3>(6, 0) = -dR_hat_a2 * dt2;
+    F.block<3, 3>(6, 3) = Matrix3d::Identity() * dt;
+    F.block<3, 3>(0, 12) = -Jr * dt;
+    F.block<3, 3>(3, 9) = -dR_H1 * dt;
+    F.block<3, 3>(6, 9) = -dR_H2 * dt2;
+    // G maps [gyro white, accel white, integration, accel walk, gyro walk] (15) into the error state.
+    Eigen::Matrix<double, 15, 15> G = Eigen::Matrix<double, 15, 15>::Zero();
+    G.block<3, 3>(0, 0) = Jr * dt;
+    G.block<3, 3>(3, 3) = dR_H1 * dt;
+    G.block<3, 3>(6, 3) = dR_H2 * dt2;
+    G.block<3, 3>(6, 6) = Matrix3d::Identity();
+    G.block<3, 3>(9, 9) = Matrix3d::Identity();
+    G.block<3, 3>(12, 12) = Matrix3d::Identity();
+    Eigen::Matrix<double, 15, 1> q;
+    q << Vector3d::Constant(noise.gyro_noise_density * noise.gyro_noise_density / dt),
+        Vector3d::Constant(noise.accel_noise_density * noise.accel_noise_density / dt),
+        Vector3d::Constant(noise.integration_noise_density * noise.integration_noise_density * dt),
+        Vector3d::Constant(noise.accel_bias_random_walk * noise.accel_bias_random_walk * dt),
+        Vector3d::Constant(noise.gyro_bias_random_walk * noise.gyro_bias_random_walk * dt);
+    P = (F * P * F.transpose() + G * q.asDiagonal() * G.transpose()).eval();
+    const Matrix3d dR_hat_a = dR * hat(a);
+    dp_dba += dv_dba * dt - dR_H2 * dt2;
+    dp_dbg += dv_dbg * dt - dR_hat_a2 * dR_dbg * dt2 + dR_hat_a * (dt2 * dt2 / 6.0);
+    dv_dba -= dR_H1 * dt;
+    dv_dbg += -dR_hat_a1 * dR_dbg * dt + dR_hat_a * (0.5 * dt2);
+    dR_dbg = (dR_step.transpose() * dR_dbg - Jr * dt).eval();
+  }
+};
+
+double relative_difference(const Matrix3d& a, const Matrix3d& b) { return (a - b).norm() / std::max(b.norm(), 1e-300); }
+
+TEST(ImuPreintegration, StructuredCovarianceEqualsTheDenseFormula) {
+  ImuNoiseParams noise;
+  noise.gyro_bias_random_walk *= 100.0;  // bias blocks and their coupling well above rounding
+  noise.accel_bias_random_walk *= 100.0;
+  const ImuBias bias_bar{Vector3d(0.05, -0.02, 0.03), Vector3d(0.004, -0.003, 0.002)};
+  testing::Sampler sampler(2024);
+  ImuPreintegration pre(noise, bias_bar);
+  DenseReference ref;
+  double worst_cov = 0.0;
+  double worst_jac = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const Vector3d acc = Vector3d(0.0, 0.0, 9.81) + sampler.vector3(2.0);
+    // Every fifth rate is tiny, so the step functions' small-angle series are exercised too.
+    const Vector3d gyr = bias_bar.gyro + (k % 5 == 0 ? sampler.vector3(1e-3) : sampler.vector3(1.5));
+    const double dt = sampler.uniform(0.001, 0.02);
+    ref.step(noise, bias_bar, pre.delta_R(), acc, gyr, dt);
+    pre.integrate(acc, gyr, dt);
+    // Every entry against the dense one, in correlation units (entries span many orders of magnitude).
+    const Matrix15& P = pre.covariance();
+    for (int i = 0; i < 15; ++i) {
+      for (int j = 0; j < 15; ++j) {
+        const double scale = std::sqrt(ref.P(i, i) * ref.P(j, j));
+        worst_cov = std::max(worst_cov, std::abs(P(i, j) - ref.P(i, j)) / scale);
+      }
+    }
+    worst_jac = std::max({worst_jac, relative_difference(pre.dR_dbg(), ref.dR_dbg),
+                          relative_difference(pre.dv_dba(), ref.dv_dba), relative_difference(pre.dv_dbg(), ref.dv_dbg),
+                          relative_difference(pre.dp_dba(), ref.dp_dba), relative_difference(pre.dp_dbg(), ref.dp_dbg)});
+  }
+  std::printf("structured vs dense over 400 samples: covariance %.2e (correlation units), bias Jacobians %.2e\n",
+              worst_cov, worst_jac);
+  EXPECT_LT(worst_cov, 1e-12);
+  EXPECT_LT(worst_jac, 1e-12);
+  // The covariance is exactly symmetric.
+  EXPECT_EQ((symmetry_gap(pre.covariance())), 0.0);
 }
 
 TEST(ImuPreintegration, CovarianceMatchesMonteCarloWithin10Percent) {
