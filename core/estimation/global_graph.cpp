@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <chrono>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <ceres/covariance.h>
 #include <ceres/loss_function.h>
@@ -20,7 +22,9 @@ struct GlobalGraph::Node {
   TimeNs t_ns = 0;
   double pose[kPoseSize] = {0, 0, 0, 1, 0, 0, 0};
   ceres::ResidualBlockId between_id = nullptr;  // to the next node
+  const IdentityBetweenFactor* between = nullptr;
   std::vector<ceres::ResidualBlockId> references;
+  std::vector<const ReferenceFrameFactor*> reference_factors;  // the same factors, in the same order
 };
 
 std::optional<geometry::RigidTransform> align_yaw_translation(const std::vector<Eigen::Vector3d>& p_O,
@@ -71,6 +75,7 @@ void GlobalGraph::initialize(const geometry::RigidTransform& X_BO, TimeNs t) {
       Eigen::Vector3d::Constant(1.0 / params_.initial_sigma_translation);
   Eigen::MatrixXd L = inv_sigma.asDiagonal();
   auto prior = LinearPrior::from_sqrt_information({node->pose}, {kPoseSize}, {kPoseTangentSize}, L);
+  prior_factor_ = prior.get();
   prior_id_ = problem_->AddResidualBlock(prior.release(), nullptr, node->pose);
   nodes_.push_back(std::move(node));
   since_node_ = 0;
@@ -83,9 +88,10 @@ void GlobalGraph::add_node(TimeNs t) {
   std::copy(last->pose, last->pose + kPoseSize, node->pose);
   problem_->AddParameterBlock(node->pose, kPoseSize, &pose_manifold_);
   const double dt = std::max(to_seconds(t - last->t_ns), 1e-3);
-  last->between_id = problem_->AddResidualBlock(
-      new IdentityBetweenFactor(params_.drift_sigma_rotation * std::sqrt(dt), params_.drift_sigma_translation * std::sqrt(dt)),
-      nullptr, last->pose, node->pose);
+  auto* between = new IdentityBetweenFactor(params_.drift_sigma_rotation * std::sqrt(dt),
+                                            params_.drift_sigma_translation * std::sqrt(dt));
+  last->between = between;
+  last->between_id = problem_->AddResidualBlock(between, nullptr, last->pose, node->pose);
   nodes_.push_back(std::move(node));
   since_node_ = 0;
 }
@@ -93,8 +99,9 @@ void GlobalGraph::add_node(TimeNs t) {
 void GlobalGraph::add_factor(const Measurement& m) {
   if (since_node_ >= params_.prism_per_node) add_node(m.t);
   Node* n = nodes_.back().get();
-  n->references.push_back(problem_->AddResidualBlock(new ReferenceFrameFactor(m.p_BP, m.p_OP, params_.reference_sigma),
-                                                     &loss_, n->pose));
+  auto* factor = new ReferenceFrameFactor(m.p_BP, m.p_OP, params_.reference_sigma);
+  n->reference_factors.push_back(factor);
+  n->references.push_back(problem_->AddResidualBlock(factor, &loss_, n->pose));
   ++since_node_;
 }
 
@@ -143,40 +150,208 @@ geometry::RigidTransform GlobalGraph::X_BO() const {
 SolveReport GlobalGraph::update() {
   SolveReport report;
   if (!initialized()) return report;
-  ceres::Solver::Options o;
-  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  o.max_num_iterations = params_.max_iterations;
-  o.num_threads = 1;
-  o.logging_type = ceres::SILENT;
   constexpr double kConvergedRms = 3.0;
   constexpr double kWideSigmas = 100.0;
   const double scale = rms_whitened_ > kConvergedRms ? kWideSigmas : params_.reference_cauchy_sigmas;
   loss_.Reset(new ceres::CauchyLoss(scale), ceres::TAKE_OWNERSHIP);
-  ceres::Solver::Summary summary;
-  ceres::Solve(o, problem_.get(), &summary);
-  {
-    // RMS of the whitened reference residuals without the loss: the convergence test of the next update.
-    double sum2 = 0.0;
-    int n = 0;
-    for (const auto& node : nodes_) {
-      for (ceres::ResidualBlockId id : node->references) {
-        double r[3];
-        double cost = 0.0;
-        problem_->EvaluateResidualBlock(id, false, &cost, r, nullptr);
-        sum2 += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        n += 3;
-      }
-    }
-    rms_whitened_ = n > 0 ? std::sqrt(sum2 / n) : 0.0;
-  }
-  report.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  report.solver_time_s = summary.total_time_in_seconds;
-  report.converged = summary.termination_type == ceres::CONVERGENCE;
+  report = solve(params_.max_iterations);
+  // RMS of the whitened reference residuals without the loss, at the solution (its last evaluation):
+  // the convergence test of the next update.
+  rms_whitened_ = rms_evaluated_;
   const int before = num_nodes();
   marginalize_old();
   report.marginalized = before - num_nodes();
   report.nodes = num_nodes();
+  // The normal equations of the last evaluation are those of the solution unless nodes left the window.
+  if (report.marginalized > 0) evaluate(true);
   compute_covariance();
+  return report;
+}
+
+namespace {
+
+// The robust loss applied to a residual block's residuals r and Jacobian J as Ceres's Corrector does
+// (ceres/internal/corrector.cc): with s = |r|^2 and rho = loss(s), J <- sqrt(rho') (J - a/s r r^T J) and
+// r <- sqrt(rho') / (1 - a) r, a = 1 - sqrt(1 + 2 s rho''/rho'), the curvature term only where rho'' > 0.
+template <int Rows>
+void correct_for_loss(const double rho[3], double s, Eigen::Matrix<double, Rows, 1>& r, Eigen::Matrix<double, Rows, 6>& J) {
+  const double sqrt_rho1 = std::sqrt(rho[1]);
+  if (s == 0.0 || rho[2] <= 0.0) {
+    J *= sqrt_rho1;
+    r *= sqrt_rho1;
+    return;
+  }
+  const double D = 1.0 + 2.0 * s * rho[2] / rho[1];
+  const double alpha = 1.0 - std::sqrt(D);
+  const double alpha_sq_norm = alpha / s;
+  J = sqrt_rho1 * (J - alpha_sq_norm * r * (r.transpose() * J)).eval();
+  r *= sqrt_rho1 / (1.0 - alpha);
+}
+
+// Tangent Jacobian J_a P of an ambient pose Jacobian (row-major rows x 7), P the manifold's PlusJacobian.
+template <int Rows>
+Eigen::Matrix<double, Rows, 6> to_tangent(const double* ambient, const Eigen::Matrix<double, 7, 6, Eigen::RowMajor>& P) {
+  const Eigen::Map<const Eigen::Matrix<double, Rows, 7, Eigen::RowMajor>> J(ambient);
+  Eigen::Matrix<double, Rows, 6> out;
+  out.template leftCols<3>().noalias() = J.template leftCols<4>() * P.topLeftCorner<4, 3>();
+  out.template rightCols<3>() = J.template rightCols<3>();
+  return out;
+}
+
+}  // namespace
+
+double GlobalGraph::evaluate(bool with_jacobians) {
+  const int m = num_nodes();
+  if (with_jacobians) {
+    normal_diagonal_.assign(m, Matrix6::Zero());
+    normal_coupling_.assign(m, Matrix6::Zero());
+    normal_gradient_.assign(m, Vector6::Zero());
+  }
+  using PlusJacobian = Eigen::Matrix<double, 7, 6, Eigen::RowMajor>;
+  double cost = 0.0;
+  double raw_sum2 = 0.0;
+  int raw_count = 0;
+  PlusJacobian P_next;
+  if (with_jacobians) pose_manifold_.PlusJacobian(nodes_[0]->pose, P_next.data());
+  for (int k = 0; k < m; ++k) {
+    Node& node = *nodes_[k];
+    const PlusJacobian P = P_next;
+    if (with_jacobians && k + 1 < m) pose_manifold_.PlusJacobian(nodes_[k + 1]->pose, P_next.data());
+    const double* params[2] = {node.pose, k + 1 < m ? nodes_[k + 1]->pose : nullptr};
+    Matrix6 unused;
+    Matrix6& Hkk = with_jacobians ? normal_diagonal_[k] : unused;
+    for (const ReferenceFrameFactor* f : node.reference_factors) {
+      Eigen::Vector3d r;
+      Eigen::Matrix<double, 3, 7, Eigen::RowMajor> Ja;
+      double* jac[1] = {Ja.data()};
+      f->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
+      const double sq = r.squaredNorm();
+      raw_sum2 += sq;
+      raw_count += 3;
+      double rho[3];
+      loss_.Evaluate(sq, rho);
+      cost += 0.5 * rho[0];
+      if (!with_jacobians) continue;
+      Eigen::Matrix<double, 3, 6> J = to_tangent<3>(Ja.data(), P);
+      correct_for_loss<3>(rho, sq, r, J);
+      Hkk.noalias() += J.transpose() * J;
+      normal_gradient_[k].noalias() += J.transpose() * r;
+    }
+    if (node.between != nullptr) {
+      Vector6 r;
+      Eigen::Matrix<double, 6, 7, Eigen::RowMajor> Ja;
+      Eigen::Matrix<double, 6, 7, Eigen::RowMajor> Jb;
+      double* jac[2] = {Ja.data(), Jb.data()};
+      node.between->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
+      cost += 0.5 * r.squaredNorm();
+      if (with_jacobians) {
+        const Matrix6 A = to_tangent<6>(Ja.data(), P);
+        const Matrix6 B = to_tangent<6>(Jb.data(), P_next);
+        Hkk.noalias() += A.transpose() * A;
+        normal_diagonal_[k + 1].noalias() += B.transpose() * B;
+        normal_coupling_[k].noalias() += A.transpose() * B;
+        normal_gradient_[k].noalias() += A.transpose() * r;
+        normal_gradient_[k + 1].noalias() += B.transpose() * r;
+      }
+    }
+  }
+  if (prior_factor_ != nullptr) {
+    // The prior of what left the window sits on the oldest node (the only one a removed node linked).
+    assert(prior_factor_->blocks().size() == 1 && prior_factor_->blocks()[0] == nodes_[0]->pose);
+    const int rows = static_cast<int>(prior_factor_->jacobian().rows());
+    Eigen::VectorXd r(rows);
+    Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> Ja(rows, 7);
+    const double* params[1] = {nodes_[0]->pose};
+    double* jac[1] = {Ja.data()};
+    prior_factor_->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
+    cost += 0.5 * r.squaredNorm();
+    if (with_jacobians) {
+      PlusJacobian P;
+      pose_manifold_.PlusJacobian(nodes_[0]->pose, P.data());
+      Eigen::Matrix<double, Eigen::Dynamic, 6> J(rows, 6);
+      J.leftCols<3>().noalias() = Ja.leftCols<4>() * P.topLeftCorner<4, 3>();
+      J.rightCols<3>() = Ja.rightCols<3>();
+      normal_diagonal_[0].noalias() += J.transpose() * J;
+      normal_gradient_[0].noalias() += J.transpose() * r;
+    }
+  }
+  rms_evaluated_ = raw_count > 0 ? std::sqrt(raw_sum2 / raw_count) : 0.0;
+  return cost;
+}
+
+bool GlobalGraph::solve_normal_equations(double lambda) {
+  // (H + lambda diag(H)) step = -g for a block-tridiagonal H: forward elimination oldest first,
+  // S_0 = H_00, S_{k+1} = H_{k+1,k+1} - H_{k,k+1}^T S_k^-1 H_{k,k+1}, y likewise, then back substitution.
+  const int m = num_nodes();
+  step_.resize(m);
+  std::vector<Eigen::LLT<Matrix6>> llt(m);
+  Vector6 y = -normal_gradient_[0];
+  Matrix6 S = normal_diagonal_[0];
+  for (int k = 0; k < m; ++k) {
+    if (lambda > 0.0) {
+      // Ceres's LM diagonal, clamped to [1e-6, 1e32].
+      S.diagonal() += lambda * normal_diagonal_[k].diagonal().cwiseMax(1e-6).cwiseMin(1e32);
+    }
+    llt[k].compute(S);
+    if (llt[k].info() != Eigen::Success) return false;
+    step_[k] = y;  // y_k until the back substitution
+    if (k + 1 == m) break;
+    const Matrix6& O = normal_coupling_[k];
+    S = normal_diagonal_[k + 1];
+    S.noalias() -= O.transpose() * llt[k].solve(O);
+    y = -normal_gradient_[k + 1] - O.transpose() * llt[k].solve(step_[k]);
+  }
+  step_[m - 1] = llt[m - 1].solve(step_[m - 1]);
+  for (int k = m - 2; k >= 0; --k) step_[k] = llt[k].solve(step_[k] - normal_coupling_[k] * step_[k + 1]);
+  return step_.back().allFinite();
+}
+
+SolveReport GlobalGraph::solve(int max_iterations, double function_tolerance, double parameter_tolerance) {
+  // Gauss-Newton first (the graph is warm started); a step that raises the cost is retried with
+  // Levenberg-Marquardt damping ten times stronger each time, and a successful one relaxes it.
+  const auto start = std::chrono::steady_clock::now();
+  SolveReport report;
+  const int m = num_nodes();
+  double cost = evaluate(true);
+  double lambda = 0.0;
+  saved_state_.resize(static_cast<std::size_t>(m) * kPoseSize);
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    ++report.iterations;
+    if (!solve_normal_equations(lambda)) {
+      lambda = std::max(1e-4, 10.0 * lambda);
+      continue;
+    }
+    double step_norm2 = 0.0;
+    double x_norm2 = 0.0;
+    for (int k = 0; k < m; ++k) {
+      double* x = nodes_[k]->pose;
+      std::copy(x, x + kPoseSize, saved_state_.data() + k * kPoseSize);
+      double plus[kPoseSize];
+      pose_manifold_.Plus(x, step_[k].data(), plus);
+      std::copy(plus, plus + kPoseSize, x);
+      step_norm2 += step_[k].squaredNorm();
+      x_norm2 += Eigen::Map<const Eigen::Matrix<double, kPoseSize, 1>>(saved_state_.data() + k * kPoseSize).squaredNorm();
+    }
+    const double new_cost = evaluate(true);
+    if (new_cost <= cost) {
+      const double decrease = cost - new_cost;
+      cost = new_cost;
+      lambda = lambda > 1e-4 ? lambda / 10.0 : 0.0;
+      // Ceres's function and parameter tolerances.
+      if (decrease <= function_tolerance * std::max(cost + decrease, 1e-300) ||
+          std::sqrt(step_norm2) <= parameter_tolerance * (std::sqrt(x_norm2) + parameter_tolerance)) {
+        report.converged = true;
+        break;
+      }
+    } else {
+      for (int k = 0; k < m; ++k) {
+        std::copy(saved_state_.data() + k * kPoseSize, saved_state_.data() + (k + 1) * kPoseSize, nodes_[k]->pose);
+      }
+      cost = evaluate(true);
+      lambda = std::max(1e-4, 10.0 * lambda);
+    }
+  }
+  report.solver_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
 
@@ -196,28 +371,59 @@ void GlobalGraph::marginalize_old() {
   std::unique_ptr<LinearPrior> prior = marginalize(*problem_, factors, removed);
   for (ceres::ResidualBlockId id : factors) problem_->RemoveResidualBlock(id);
   prior_id_ = nullptr;
+  prior_factor_ = nullptr;
   for (double* b : removed) problem_->RemoveParameterBlock(b);
   nodes_.erase(nodes_.begin(), nodes_.begin() + static_cast<long>(count));
   if (prior) {
     std::vector<double*> blocks = prior->blocks();
+    prior_factor_ = prior.get();
     prior_id_ = problem_->AddResidualBlock(prior.release(), nullptr, blocks);
   }
 }
 
 void GlobalGraph::compute_covariance() {
-  // Sparse QR first: the window is a chain, so it is fast, and exact while the Jacobian has full rank
-  // (the robot has moved). Standing still the yaw is unobservable and the Jacobian rank-deficient:
-  // sparse QR refuses it, and the dense SVD's pseudo-inverse drops the directions the data does not
-  // observe (about ten times slower on a full window: it was most of a global update).
+  // The marginal covariance of the newest node from the normal equations H = J^T J of the window (the
+  // Jacobian Ceres's Covariance would use: tangent space, robust losses applied). H is block tridiagonal
+  // (a chain of 6-blocks), so eliminating the nodes oldest first, S_0 = H_00,
+  //   S_{k+1} = H_{k+1,k+1} - H_{k,k+1}^T S_k^-1 H_{k,k+1},
+  // leaves the Schur complement of the newest node, whose inverse is its marginal covariance (tests:
+  // equal to ceres::Covariance DENSE_SVD to 1e-11 while moving). Standing still the yaw is barely
+  // observed: where an S_k is not clearly positive definite, ceres::Covariance's DENSE_SVD
+  // pseudo-inverse (singular values of J below 1e-7 of the largest dropped), so it never fails and an
+  // unobservable direction reports a growing sigma; slow (milliseconds), but only then.
+  const std::vector<Matrix6>& D = normal_diagonal_;
+  const std::vector<Matrix6>& O = normal_coupling_;
+  const int m = num_nodes();
+  {
+    // Of an S_k's squared Cholesky pivots: below it the elimination would lose more than about 1e-9.
+    constexpr double kMinPivotRatio = 1e-7;
+    Matrix6 S = D[0];
+    bool definite = true;
+    for (int k = 0; definite; ++k) {
+      const Eigen::LLT<Matrix6> llt(S);
+      const auto pivots = llt.matrixLLT().diagonal().cwiseAbs2();
+      definite = llt.info() == Eigen::Success && pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff();
+      if (!definite) break;
+      if (k + 1 == m) {
+        covariance_ = llt.solve(Matrix6::Identity());
+        covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+        covariance_ok_ = true;
+        return;
+      }
+      S = D[k + 1];
+      S.noalias() -= O[k].transpose() * llt.solve(O[k]);
+    }
+  }
+  // Not clearly definite (standing still): Ceres's own pseudo-inverse, by the SVD of J (normal equations
+  // would lose cond(H) eps in the barely observed directions).
   double* newest = nodes_.back()->pose;
   const std::vector<std::pair<const double*, const double*>> blocks = {{newest, newest}};
-  for (const ceres::CovarianceAlgorithmType algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
-    ceres::Covariance::Options options;
-    options.algorithm_type = algorithm;
-    options.null_space_rank = -1;  // DENSE_SVD: pseudo-inverse
-    options.num_threads = 1;
-    ceres::Covariance covariance(options);
-    if (!covariance.Compute(blocks, problem_.get())) continue;
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::DENSE_SVD;
+  options.null_space_rank = -1;
+  options.num_threads = 1;
+  ceres::Covariance covariance(options);
+  if (covariance.Compute(blocks, problem_.get())) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
     covariance.GetCovarianceBlockInTangentSpace(newest, newest, C.data());
     covariance_ = C;
@@ -226,6 +432,14 @@ void GlobalGraph::compute_covariance() {
   }
   covariance_ok_ = false;
 }
+
+std::vector<geometry::RigidTransform> GlobalGraph::window() const {
+  std::vector<geometry::RigidTransform> out;
+  for (const auto& n : nodes_) out.push_back(pose_from_block(n->pose));
+  return out;
+}
+
+double* GlobalGraph::newest_pose_block() { return nodes_.back()->pose; }
 
 double GlobalGraph::sigma_yaw() const {
   if (!initialized()) return M_PI;

@@ -18,9 +18,11 @@
 // Robustness: the reference-frame factors share one Cauchy loss of reference_cauchy_sigmas; while the RMS
 // whitened residual of the last solve exceeds 3 (not converged, e.g. a guess 30 deg off) the scale is
 // widened to 100 sigma, a graduated non-convexity in two stages, so the start does not freeze.
-// Covariance: the marginal covariance of the newest node from ceres::Covariance with DENSE_SVD and
-// null_space_rank = -1, i.e. a pseudo-inverse, so a rank-deficient problem (yaw unobservable while the
-// robot stands still) reports a large sigma instead of failing.
+// Covariance: the marginal covariance of the newest node, from the window's normal equations by block
+// elimination along the chain; where that is not clearly definite (yaw barely observable while the
+// robot stands still) a pseudo-inverse of the same H with ceres::Covariance's DENSE_SVD truncation, so a
+// rank-deficient problem reports a large sigma instead of failing. Equal to ceres::Covariance (DENSE_SVD,
+// null_space_rank = -1) to 1e-9 (tests/core/estimation/global_graph_test.cpp).
 
 #include <deque>
 #include <memory>
@@ -59,6 +61,15 @@ class GlobalGraph {
   void add(TimeNs t, const Eigen::Vector3d& p_BP, const Eigen::Vector3d& p_OP);
   /// One optimization at 5 Hz: solve, marginalize what left the window, refresh the covariance.
   SolveReport update();
+  /// The solve of update(): Gauss-Newton steps with Levenberg-Marquardt damping on the node chain, the
+  /// residuals and Jacobians of the same cost functions, losses and manifold as problem(), the normal
+  /// equations solved by block elimination along the chain. Stops when an accepted step lowers the cost
+  /// by less than function_tolerance relative or is shorter than parameter_tolerance relative to the
+  /// state (Ceres's default tolerances), or after max_iterations (tests: the minimum equals
+  /// ceres::Solve's on problem() to 1e-9).
+  SolveReport solve(int max_iterations, double function_tolerance = 1e-6, double parameter_tolerance = 1e-8);
+  /// Every node's X_BO, oldest first.
+  std::vector<geometry::RigidTransform> window() const;
 
   bool initialized() const { return !nodes_.empty(); }
   /// The newest X_BO (requires initialized()).
@@ -71,6 +82,8 @@ class GlobalGraph {
   double sigma_horizontal(const Eigen::Vector3d& p_O) const;
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
   bool covariance_ok() const { return covariance_ok_; }
+  /// The newest node's pose block in problem() (tests compare the covariance with Ceres's own).
+  double* newest_pose_block();
   ceres::Problem& problem() { return *problem_; }
 
  private:
@@ -85,6 +98,12 @@ class GlobalGraph {
   void add_factor(const Measurement& m);
   void marginalize_old();
   void compute_covariance();
+  /// The cost at the current state; with Jacobians also H = J^T J and g = J^T r of the window by 6 x 6
+  /// blocks of the node chain (normal_diagonal_, normal_coupling_ of node k with k + 1, normal_gradient_)
+  /// and the RMS of the whitened reference residuals without the loss (rms_evaluated_).
+  double evaluate(bool with_jacobians);
+  /// Solves (H + lambda diag(H)) step = -g by block elimination along the chain; false if not definite.
+  bool solve_normal_equations(double lambda);
 
   GlobalGraphParams params_;
   bool closed_form_init_;
@@ -100,6 +119,14 @@ class GlobalGraph {
   ceres::LossFunctionWrapper loss_;
   double rms_whitened_ = 0.0;
   Matrix6 covariance_ = Matrix6::Identity();
+  // The normal equations of the last evaluation and their storage, kept between updates.
+  std::vector<Matrix6> normal_diagonal_;
+  std::vector<Matrix6> normal_coupling_;
+  std::vector<Eigen::Matrix<double, 6, 1>> normal_gradient_;
+  std::vector<Eigen::Matrix<double, 6, 1>> step_;
+  std::vector<double> saved_state_;
+  double rms_evaluated_ = 0.0;
+  const LinearPrior* prior_factor_ = nullptr;
   bool covariance_ok_ = false;
 };
 
