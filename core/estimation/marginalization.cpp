@@ -4,6 +4,7 @@
 #include <cassert>
 #include <unordered_map>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -147,16 +148,31 @@ std::unique_ptr<LinearPrior> marginalize(const ceres::Problem& problem,
     }
   }
 
-  // Schur complement with a pseudo-inverse of H_mm.
+  // Schur complement. H_mm is nearly always clearly definite (IMU and bias factors tie every removed
+  // block): a Cholesky solve of [H_mk, g_m] then, a tenth of the eigen-decomposition's cost; otherwise
+  // (never seen in flight) the pseudo-inverse by eigen-decomposition, dropping eigenvalues below 1e-14
+  // of the largest. Both give the same complement to rounding where both apply.
   const int nk = n - nm;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es_m(H.topLeftCorner(nm, nm));
-  const Eigen::VectorXd lm = es_m.eigenvalues();
-  const double tol_m = std::max(1e-300, lm.cwiseAbs().maxCoeff() * 1e-14);
-  const Eigen::VectorXd lm_inv = lm.unaryExpr([tol_m](double l) { return l > tol_m ? 1.0 / l : 0.0; });
-  const Eigen::MatrixXd Hmm_inv = es_m.eigenvectors() * lm_inv.asDiagonal() * es_m.eigenvectors().transpose();
   const Eigen::MatrixXd Hkm = H.bottomLeftCorner(nk, nm);
-  Eigen::MatrixXd Hs = H.bottomRightCorner(nk, nk) - Hkm * Hmm_inv * Hkm.transpose();
-  const Eigen::VectorXd gs = g.tail(nk) - Hkm * Hmm_inv * g.head(nm);
+  Eigen::MatrixXd rhs(nm, nk + 1);
+  rhs.leftCols(nk) = Hkm.transpose();
+  rhs.col(nk) = g.head(nm);
+  Eigen::MatrixXd X;  // H_mm^-1 [H_mk, g_m]
+  const Eigen::LLT<Eigen::MatrixXd> llt_m(H.topLeftCorner(nm, nm));
+  const Eigen::VectorXd pivots = llt_m.matrixLLT().diagonal().cwiseAbs2();
+  if (llt_m.info() == Eigen::Success && pivots.minCoeff() > 1e-10 * pivots.maxCoeff()) {
+    X = llt_m.solve(rhs);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es_m(H.topLeftCorner(nm, nm));
+    const Eigen::VectorXd lm = es_m.eigenvalues();
+    const double tol_m = std::max(1e-300, lm.cwiseAbs().maxCoeff() * 1e-14);
+    const Eigen::VectorXd lm_inv = lm.unaryExpr([tol_m](double l) { return l > tol_m ? 1.0 / l : 0.0; });
+    X = es_m.eigenvectors() * (lm_inv.asDiagonal() * (es_m.eigenvectors().transpose() * rhs));
+  }
+  Eigen::MatrixXd Hs = H.bottomRightCorner(nk, nk);
+  Hs.noalias() -= Hkm * X.leftCols(nk);
+  Eigen::VectorXd gs = g.tail(nk);
+  gs.noalias() -= Hkm * X.col(nk);
   Hs = 0.5 * (Hs + Hs.transpose());
 
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hs);

@@ -5,7 +5,8 @@
 // tangent space, robust losses applied through Ceres's own corrector): with stacked whitened residuals r
 // and Jacobians J, H = J^T J and g = J^T r, partitioned into the removed blocks m and the kept blocks k:
 //   H* = H_kk - H_km H_mm^+ H_mk,   g* = g_k - H_km H_mm^+ g_m        (the Schur complement)
-// (H_mm^+ a pseudo-inverse, so an unobservable direction of m never breaks it). H* = V diag(l) V^T is
+// (H_mm^+ its inverse by Cholesky where H_mm is clearly definite, else a pseudo-inverse, so an
+// unobservable direction of m never breaks it). H* = V diag(l) V^T is
 // factored into the prior's residual
 //   r_prior(x) = e + J* (x [-] x0),   J* = diag(sqrt(l)) V^T,   e = diag(1/sqrt(l)) V^T g*
 // over the positive eigenvalues l, so 1/2 |r_prior|^2 reproduces the quadratic 1/2 dx^T H* dx + g*^T dx
