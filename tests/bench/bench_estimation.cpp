@@ -4,7 +4,11 @@
 // the timed region, so the window moves exactly as in flight.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <memory>
+#include <vector>
 
 #include "core/estimation/global_graph.hpp"
 #include "core/estimation/imu_preintegration.hpp"
@@ -17,20 +21,61 @@ using namespace plumbline;
 using namespace plumbline::estimation;
 using plumbline::testing::SensorEvent;
 
+// Google Benchmark reports means; the tail is measured here. Each timed call (or batch) is timed by the
+// thread's CPU clock and the wall clock, and the median and 99th percentile of those go out as counters
+// (cpu_p50, cpu_p99, wall_p99; per call, in the benchmark's unit).
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+struct TailTimer {
+  std::vector<double> cpu;
+  std::vector<double> wall;
+  double cpu0 = 0.0;
+  double wall0 = 0.0;
+  void start() {
+    cpu0 = thread_cpu_s();
+    wall0 = wall_s();
+  }
+  void stop(int calls = 1) {
+    cpu.push_back((thread_cpu_s() - cpu0) / calls);
+    wall.push_back((wall_s() - wall0) / calls);
+  }
+  static double percentile(std::vector<double> v, double p) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
+  }
+  void report(benchmark::State& state, double unit) const {
+    state.counters["cpu_p50"] = percentile(cpu, 0.5) * unit;
+    state.counters["cpu_p99"] = percentile(cpu, 0.99) * unit;
+    state.counters["wall_p99"] = percentile(wall, 0.99) * unit;
+  }
+};
+
 void BM_ImuPreintegrate(benchmark::State& state) {
   ImuPreintegration pre(ImuNoiseParams{}, ImuBias{});
   const Eigen::Vector3d a(0.1, -0.2, 9.8);
   const Eigen::Vector3d w(0.01, 0.02, -0.03);
   int n = 0;
+  // One sample is too short to time alone: the tail counters are per sample over batches of 100.
+  TailTimer tail;
+  tail.start();
   for (auto _ : state) {
     pre.integrate(a, w, 0.005);
     if (++n == 100) {  // a keyframe interval's worth, then start over (keeps the sample store bounded)
       state.PauseTiming();
+      tail.stop(100);
       pre = ImuPreintegration(ImuNoiseParams{}, ImuBias{});
       n = 0;
+      tail.start();
       state.ResumeTiming();
     }
   }
+  tail.report(state, 1e9);  // ns
 }
 BENCHMARK(BM_ImuPreintegrate);
 
@@ -75,6 +120,7 @@ void local_update(benchmark::State& state, LocalGraphMode mode, bool stock) {
     feeder->smoother->update();
   }
   const ceres::Solver::Options stock_options;
+  TailTimer tail;
   for (auto _ : state) {
     state.PauseTiming();
     if (!feeder->feed()) {
@@ -86,13 +132,16 @@ void local_update(benchmark::State& state, LocalGraphMode mode, bool stock) {
       feeder->feed();
     }
     state.ResumeTiming();
+    tail.start();
     if (stock) {
       benchmark::DoNotOptimize(feeder->smoother->update_with(stock_options));
     } else {
       benchmark::DoNotOptimize(feeder->smoother->update());
     }
+    tail.stop();
   }
   state.counters["nodes"] = feeder->smoother->num_nodes();
+  tail.report(state, 1e3);  // ms
 }
 
 void BM_LocalSmootherUpdate_paper(benchmark::State& state) { local_update(state, LocalGraphMode::kPaper, false); }
@@ -131,6 +180,7 @@ void BM_GlobalUpdate(benchmark::State& state) {
     }
   };
   warm_up();
+  TailTimer tail;
   for (auto _ : state) {
     state.PauseTiming();
     if (!feeder->feed()) {
@@ -139,9 +189,12 @@ void BM_GlobalUpdate(benchmark::State& state) {
       feeder->feed();
     }
     state.ResumeTiming();
+    tail.start();
     benchmark::DoNotOptimize(feeder->graph->update());
+    tail.stop();
   }
   state.counters["nodes"] = feeder->graph->num_nodes();
+  tail.report(state, 1e3);  // ms
 }
 BENCHMARK(BM_GlobalUpdate)->Unit(benchmark::kMillisecond);
 
