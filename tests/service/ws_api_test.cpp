@@ -183,6 +183,20 @@ TEST_F(WsApiTest, TheRuntimeHearsWhenTheLastOperatorLeaves) {
   EXPECT_EQ(control_->operator_links(), (std::vector<bool>{true, false}));
 }
 
+// Publishes status at 200 Hz and an event every 0.1 s (a flying mission's streams) until no WebSocket
+// session is left or `timeout` passed; returns the sessions left.
+std::size_t publish_until_no_session(StreamHub& hub, const Server& server, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::size_t sessions = server.stats().ws_sessions;
+  for (int i = 0; std::chrono::steady_clock::now() < deadline && sessions > 0; ++i) {
+    hub.publish_status({{"phase", "NAVIGATE"}, {"n", i}});
+    if (i % 20 == 0) hub.publish_event({{"kind", "phase"}, {"n", i}});
+    std::this_thread::sleep_for(5ms);
+    sessions = server.stats().ws_sessions;
+  }
+  return sessions;
+}
+
 // An operator whose client goes away (its process exits: TCP FIN, no close frame) while its streams
 // run ends its session at once, not at the idle timeout (10 s here), and the runtime hears the operator
 // left.
@@ -194,15 +208,7 @@ TEST_F(WsApiTest, AnOperatorThatGoesAwayMidStreamEndsItsSession) {
     auto gone = authenticated(kOperatorToken);
     ASSERT_EQ(gone->request({{"op", "subscribe"}, {"id", 2}, {"streams", {streams}}, {"rate_hz", 1}})["ok"], true);
     gone.reset();  // nothing left unread (the current status came before the reply): a FIN, not a reset
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
-    std::size_t sessions = 1;
-    for (int i = 0; std::chrono::steady_clock::now() < deadline && sessions > 0; ++i) {
-      hub_.publish_status({{"phase", "NAVIGATE"}, {"n", i}});
-      if (i % 20 == 0) hub_.publish_event({{"kind", "phase"}, {"n", i}});
-      std::this_thread::sleep_for(5ms);
-      sessions = server_->stats().ws_sessions;
-    }
-    EXPECT_EQ(sessions, 0u) << streams << ": the session outlived its connection";
+    EXPECT_EQ(publish_until_no_session(hub_, *server_, 3s), 0u) << streams << ": the session outlived its connection";
     EXPECT_EQ(control_->operator_links(), (std::vector<bool>{true, false})) << streams;
   }
 }
@@ -219,15 +225,7 @@ TEST_F(WsApiTest, AHalfOpenOperatorIsDroppedAtTheIdleTimeoutWhileItsStreamsRun) 
             true);
   ASSERT_EQ(server_->stats().ws_sessions, 1u);
   // The client reads nothing from here on (so it answers no ping); the service keeps publishing.
-  const auto deadline = std::chrono::steady_clock::now() + 4s;
-  std::size_t sessions = 1;
-  for (int i = 0; std::chrono::steady_clock::now() < deadline && sessions > 0; ++i) {
-    hub_.publish_status({{"phase", "NAVIGATE"}, {"n", i}});
-    if (i % 20 == 0) hub_.publish_event({{"kind", "phase"}, {"n", i}});
-    std::this_thread::sleep_for(5ms);
-    sessions = server_->stats().ws_sessions;
-  }
-  EXPECT_EQ(sessions, 0u) << "the session outlived its connection";
+  EXPECT_EQ(publish_until_no_session(hub_, *server_, 4s), 0u) << "the session outlived its connection";
   EXPECT_EQ(control_->operator_links(), (std::vector<bool>{true, false}));
 }
 

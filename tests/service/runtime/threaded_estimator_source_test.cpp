@@ -198,6 +198,20 @@ TEST(ThreadedEstimatorSource, FreeRunningItTracksTheLockStepSource) {
   EXPECT_LT(worst_mm, 3.0);
 }
 
+// Feeds the flight batch by batch, flushed, with the last IMU sample of batch `corrupt_at` infinite (a
+// corrupt sensor sample); `before_batch` runs before batch `at` is added.
+void feed_with_a_corrupt_sample(const SyntheticFlight& flight, ThreadedEstimatorSource& threaded, int corrupt_at,
+                                int at = -1, const std::function<void()>& before_batch = {}) {
+  int n = 0;
+  for_each_batch(flight, [&](const drivers::SensorBatch& batch) {
+    drivers::SensorBatch b = batch;
+    if (++n == corrupt_at) b.imu.back().accel_I.x() = std::numeric_limits<double>::infinity();
+    if (n == at && before_batch) before_batch();
+    threaded.add(b);
+    threaded.flush();
+  });
+}
+
 // A diverging estimator (here driven to it by a corrupt IMU sample, infinite, which the estimator takes
 // as it comes) must not take the service with it: Ceres aborts the process on a non-finite parameter block,
 // so the estimator stops at its finiteness checks with an exception, the solver thread reports the
@@ -205,13 +219,7 @@ TEST(ThreadedEstimatorSource, FreeRunningItTracksTheLockStepSource) {
 TEST(ThreadedEstimatorSource, ADivergingEstimatorFailsWithoutTakingTheProcessDown) {
   const SyntheticFlight flight = make_flight(8.0);
   ThreadedEstimatorSource threaded(estimation::EstimatorParams{}, flight.extrinsics());
-  int n = 0;
-  for_each_batch(flight, [&](const drivers::SensorBatch& batch) {
-    drivers::SensorBatch b = batch;
-    if (++n == 1000) b.imu.back().accel_I.x() = std::numeric_limits<double>::infinity();
-    threaded.add(b);
-    threaded.flush();
-  });
+  feed_with_a_corrupt_sample(flight, threaded, 1000);
   const StateEstimate s = threaded.estimate(0, kX_ST);
   EXPECT_FALSE(s.healthy);
   ASSERT_NE(s.problem, nullptr);
@@ -223,17 +231,10 @@ TEST(ThreadedEstimatorSource, ADivergingEstimatorFailsWithoutTakingTheProcessDow
 TEST(ThreadedEstimatorSource, ARestartAfterAFailureIsHealthyAgain) {
   const SyntheticFlight flight = make_flight(8.0);
   ThreadedEstimatorSource threaded(estimation::EstimatorParams{}, flight.extrinsics());
-  int n = 0;
   bool failed_before_restart = false;
-  for_each_batch(flight, [&](const drivers::SensorBatch& batch) {
-    drivers::SensorBatch b = batch;
-    if (++n == 100) b.imu.back().accel_I.x() = std::numeric_limits<double>::infinity();
-    if (n == 300) {
-      failed_before_restart = !threaded.stats().failure.empty();
-      threaded.restart(0.3);
-    }
-    threaded.add(b);
-    threaded.flush();
+  feed_with_a_corrupt_sample(flight, threaded, 100, 300, [&] {
+    failed_before_restart = !threaded.stats().failure.empty();
+    threaded.restart(0.3);
   });
   EXPECT_TRUE(failed_before_restart);
   const StateEstimate s = threaded.estimate(0, kX_ST);
