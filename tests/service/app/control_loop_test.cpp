@@ -361,7 +361,9 @@ class DivergingStateSource final : public runtime::StateSource {
   void add(const drivers::SensorBatch& batch) override { truth_.add(batch); }
   runtime::StateEstimate estimate(TimeNs t_ns, const geometry::RigidTransform& X_ST) override {
     runtime::StateEstimate s = truth_.estimate(t_ns, X_ST);
+    last_t_ = t_ns;
     if (diverged_.load()) {
+      if (diverged_from_.load() < 0) diverged_from_.store(t_ns);
       s.healthy = false;
       s.problem = "diverged: speed beyond the limit";
     }
@@ -370,14 +372,18 @@ class DivergingStateSource final : public runtime::StateSource {
   void restart(double yaw_BI) override {
     diverged_.store(false);
     restart_yaw_.store(yaw_BI);
+    restarted_at_.store(last_t_);
     restarts_.fetch_add(1);
   }
   std::atomic<bool> diverged_{false};
   std::atomic<int> restarts_{0};
   std::atomic<double> restart_yaw_{0.0};
+  std::atomic<TimeNs> diverged_from_{-1};  // sensor time of the first diverged estimate
+  std::atomic<TimeNs> restarted_at_{-1};   // sensor time of the cycle that restarted it
 
  private:
   runtime::PerfectStateSource truth_;
+  TimeNs last_t_ = -1;  // control thread only
 };
 
 TEST_F(ControlLoopTest, ADivergedEstimatorOnTheGroundIsStartedOverWithTheLastHeading) {
@@ -390,14 +396,14 @@ TEST_F(ControlLoopTest, ADivergedEstimatorOnTheGroundIsStartedOverWithTheLastHea
   const auto t_of = [&] { return loop_->snapshot().t_ns; };
   ASSERT_TRUE(wait_for([&] { return t_of() > kNsPerSecond; }, std::chrono::seconds(30)));
   source.diverged_.store(true);
-  const TimeNs diverged_at = t_of();
   ASSERT_TRUE(wait_for([&] { return source.restarts_.load() > 0; }, std::chrono::seconds(30)));
-  const TimeNs restarted_at = t_of();
-  // The restart delay after it diverged (2 s of sensor time; the loop runs faster than the test polls),
-  // once, with the robot's heading (it stands on its legs within a fraction of a degree of its placement).
-  EXPECT_GE(restarted_at - diverged_at, 2 * kNsPerSecond);
-  EXPECT_LT(restarted_at - diverged_at, 6 * kNsPerSecond);
+  // 2 s of sensor time after it diverged (to the cycle), once, with the robot's heading (it stands on its
+  // legs within a fraction of a degree of its placement).
+  const TimeNs delay = source.restarted_at_.load() - source.diverged_from_.load();
+  EXPECT_GE(delay, 2 * kNsPerSecond);
+  EXPECT_LE(delay, 2 * kNsPerSecond + 10 * kNsPerMillisecond);
   EXPECT_NEAR(source.restart_yaw_.load(), robot_->robot.scenario().start.yaw, 0.01);
+  const TimeNs restarted_at = source.restarted_at_.load();
   ASSERT_TRUE(wait_for([&] { return t_of() > restarted_at + 3 * kNsPerSecond; }, std::chrono::seconds(30)));
   EXPECT_EQ(source.restarts_.load(), 1);
   EXPECT_TRUE(loop_->snapshot().estimator_healthy);
