@@ -5,11 +5,6 @@
 namespace plumbline::estimation {
 namespace {
 
-bool is_finite(const NavState& x) {
-  return x.X_OI.translation().allFinite() && x.X_OI.rotation().allFinite() && x.v_OI_O.allFinite() &&
-         x.bias.accel.allFinite() && x.bias.gyro.allFinite();
-}
-
 // Prism samples wait for the local estimate at their stamp at most this long (bounded queue).
 constexpr std::size_t kMaxPrismForGlobal = 128;
 

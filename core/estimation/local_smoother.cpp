@@ -136,7 +136,7 @@ LocalSmoother::Node* LocalSmoother::insert_node(TimeNs t) {
   Node* after = pos == nodes_.end() ? nullptr : pos->get();
   const NavState s = propagate_to(node_state(*before), t);
   // Ceres aborts the process on a non-finite parameter block: a diverged window stops here instead.
-  if (!(s.X_OI.translation().allFinite() && s.X_OI.rotation().allFinite() && s.v_OI_O.allFinite())) {
+  if (!is_finite(s)) {
     throw std::runtime_error("local smoother: a new node's state is not finite (diverged)");
   }
   pose_to_block(s.X_OI, raw->pose);

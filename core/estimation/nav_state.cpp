@@ -4,6 +4,11 @@
 
 namespace plumbline::estimation {
 
+bool is_finite(const NavState& x) {
+  return x.X_OI.translation().allFinite() && x.X_OI.rotation().allFinite() && x.v_OI_O.allFinite() &&
+         x.bias.accel.allFinite() && x.bias.gyro.allFinite();
+}
+
 NavState propagate(const NavState& state, const Eigen::Vector3d& accel_I, const Eigen::Vector3d& gyro_I,
                    double dt, double gravity) {
   const Eigen::Vector3d g_O(0.0, 0.0, -gravity);

@@ -23,6 +23,9 @@ struct NavState {
   ImuBias bias;
 };
 
+/// Every number of the state is finite (a diverged estimate is not; Ceres aborts on such a block).
+bool is_finite(const NavState& x);
+
 /// Propagates `state` over one sample held for dt [s] (the stamp advances by dt).
 NavState propagate(const NavState& state, const Eigen::Vector3d& accel_I, const Eigen::Vector3d& gyro_I,
                    double dt, double gravity);
