@@ -158,7 +158,17 @@ void add_mission_command(CLI::App& app) {
   cmd->add_option("--max-time", o->max_time, "sensor-time limit [s]")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress line on stderr");
   cmd->callback([o] {
-    const int rc = run(*o);
+    int rc = 0;
+    try {
+      rc = run(*o);
+    } catch (const CLI::Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      // A scenario, estimator or plan file that cannot be read or is wrong: its loader names the file and
+      // the field; the mission never starts.
+      std::cerr << "plumbline mission: " << e.what() << "\n";
+      rc = 2;
+    }
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

@@ -39,3 +39,12 @@ add_test(NAME cli_mission_bad_plan_names_the_line COMMAND plumbline mission --pl
          --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json)
 set_tests_properties(cli_mission_bad_plan_names_the_line PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "bad-plan.csv:3:3: northing")
+# A scenario that cannot be read: a clear message naming the file and exit code 2, not an abort.
+add_test(NAME cli_mission_missing_scenario COMMAND plumbline mission --plan ${_examples}/single-point.json --seed 1
+         --quiet --scenario ${CMAKE_CURRENT_BINARY_DIR}/no-such-scenario.json)
+set_tests_properties(cli_mission_missing_scenario PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "plumbline mission: .*no-such-scenario.json: field '\\(file\\)': cannot open the file")
+add_test(NAME cli_mission_missing_scenario_exit_code COMMAND ${CMAKE_COMMAND} -E env
+         $<TARGET_FILE:plumbline> mission --plan ${_examples}/single-point.json --seed 1 --quiet
+         --scenario ${CMAKE_CURRENT_BINARY_DIR}/no-such-scenario.json)
+set_tests_properties(cli_mission_missing_scenario_exit_code PROPERTIES LABELS unit WILL_FAIL ON)
