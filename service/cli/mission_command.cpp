@@ -78,26 +78,28 @@ int run(const MissionOptions& o) {
     if (!trace) throw CLI::Error("io", "cannot write " + o.trace, 2);
     trace << "t_s,phase,believed_x,believed_y,believed_z,true_x,true_y,true_z,target_error_mm,compression_mm,"
              "base_x,base_y,base_z,prism_age_ms,vio_age_ms,ee_vx,ee_vy,ee_wz,p_ST_x,p_ST_y,tilt_deg,policies,"
-             "est_base_x,est_base_y,est_base_z,rot_err_x_deg,rot_err_y_deg,rot_err_z_deg\n";
+             "prism_err_x_mm,prism_err_y_mm,prism_err_z_mm,rot_err_x_deg,rot_err_y_deg,rot_err_z_deg\n";
     options.trace = [&trace](const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
       const Eigen::Vector3d p_true = robot.X_BT().translation();
       const Eigen::Vector3d p_BI = robot.X_BI().translation();
-      // The estimate's base pose against the truth: position in B, rotation error R_est^T R_true as a
-      // rotation vector in I (x, y: tilt; z: heading).
+      // The estimate against the truth: the prism's position in B (what the total station pins; the IMU
+      // origin's own offset from CAD drops out) and the rotation error R_est^T R_true as a rotation vector
+      // in I (x, y: tilt; z: heading), which the 0.30 m from prism to pen tip turns into tip error.
       const geometry::RigidTransform X_BI_est = r.state.X_BO * r.state.X_OI;
+      const Eigen::Vector3d prism_err_mm =
+          1e3 * (X_BI_est * robot.cad_extrinsics().p_IP - robot.X_BI() * robot.true_extrinsics().p_IP);
       const Eigen::AngleAxisd dR(X_BI_est.rotation().transpose() * robot.X_BI().rotation());
       const Eigen::Vector3d rot_err_deg = dR.axis() * dR.angle() * 180.0 / M_PI;
       char line[768];
-      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f\n",
+      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f\n",
                     to_seconds(r.t_ns), std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.p_BT.x(),
                     r.p_BT.y(), r.p_BT.z(), p_true.x(), p_true.y(), p_true.z(), r.tool_error * 1e3,
                     r.compression * 1e3, p_BI.x(), p_BI.y(), p_BI.z(),
                     std::min(1e9, r.prism_age_ns * 1e-6), std::min(1e9, r.vio_age_ns * 1e-6), r.navigation->telemetry.ee_velocity_B.x(),
                     r.navigation->telemetry.ee_velocity_B.y(), r.navigation->telemetry.ee_velocity_B.z(), robot.X_ST().translation().x(),
                     robot.X_ST().translation().y(),
-                    std::acos(std::clamp(robot.X_BI().rotation()(2, 2), -1.0, 1.0)) * 180.0 / M_PI, policy_list(r.sequencer.policies).c_str(), X_BI_est.translation().x(),
-                    X_BI_est.translation().y(), X_BI_est.translation().z(), rot_err_deg.x(), rot_err_deg.y(),
-                    rot_err_deg.z());
+                    std::acos(std::clamp(robot.X_BI().rotation()(2, 2), -1.0, 1.0)) * 180.0 / M_PI, policy_list(r.sequencer.policies).c_str(), prism_err_mm.x(),
+                    prism_err_mm.y(), prism_err_mm.z(), rot_err_deg.x(), rot_err_deg.y(), rot_err_deg.z());
       trace << line;
     };
   }

@@ -88,6 +88,7 @@ runtime::LockstepOptions lockstep_options(const MissionExperimentOptions& o, con
     l.estimator.local.mode = estimation::LocalGraphMode::kPaper;
     l.estimator.closed_form_global_init = false;
     l.params.sequencer.gate_uncertainty = false;
+    l.params.contact_leveling.enabled = false;
   }
   return l;
 }

@@ -19,6 +19,7 @@ MissionRuntime::MissionRuntime(RuntimeParams params, std::vector<missions::Targe
       state_(state),
       sequencer_(params_.sequencer, std::move(targets)),
       navigation_(params_.navigation, params_.extrinsics),
+      leveling_(params_.contact_leveling),
       X_ST_rest_(Eigen::Vector3d(0.0, 0.0, params_.h_0)) {
   X_ST_ = X_ST_rest_;
 }
@@ -57,10 +58,7 @@ const CycleRecord& MissionRuntime::cycle() {
   const bool tool_fresh = age(t, tool_t_) <= params_.tool_stale_ns;
   const bool depth_fresh = age(t, depth_t_) <= params_.depth_stale_ns;
   const geometry::RigidTransform X_ST = tool_fresh ? X_ST_ : X_ST_rest_;
-  const StateEstimate est = state_.estimate(t, X_ST);
-
-  const geometry::RigidTransform X_BI = est.X_BO * est.X_OI;
-  const geometry::RigidTransform X_BT = geometry::pen_tip_in_building(est.X_BO, est.X_OI, params_.extrinsics, X_ST);
+  StateEstimate est = state_.estimate(t, X_ST);
   // The platform's own weight sags the springs by m g / k_z (about 3 mm on the paper's platform), as much
   // on the ground as in hover: the reading on the ground before takeoff is the zero (a tare, as a scale).
   const double raw_compression = params_.h_0 - X_ST_.translation().z();
@@ -71,6 +69,12 @@ const CycleRecord& MissionRuntime::cycle() {
     compression_tare_ += (raw_compression - compression_tare_) / static_cast<double>(tare_samples_);
   }
   const double compression = tool_fresh ? std::max(0.0, raw_compression - compression_tare_) : 0.0;
+  // Pressed against the ceiling, the tool lies flush with it: its measured attitude fixes the base's tilt.
+  est.X_OI = leveling_.apply(t, compression > params_.pen_contact_compression, est.X_BO, est.X_OI,
+                             params_.extrinsics.X_IS.rotation() * X_ST.rotation(), params_.extrinsics.p_IP);
+
+  const geometry::RigidTransform X_BI = est.X_BO * est.X_OI;
+  const geometry::RigidTransform X_BT = geometry::pen_tip_in_building(est.X_BO, est.X_OI, params_.extrinsics, X_ST);
   // Home is where the robot stands before takeoff; re-taken while it stands, as the estimate's X_BO
   // becomes known (the first prism measurement) only after the first cycles.
   if (on_ground) home_ = X_BI.translation();

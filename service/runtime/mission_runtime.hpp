@@ -19,6 +19,7 @@
 #include "drivers/robot_interface.hpp"
 #include "missions/plan/plan.hpp"
 #include "missions/sequencer/mission_sequencer.hpp"
+#include "service/runtime/contact_leveling.hpp"
 #include "service/runtime/sensor_health.hpp"
 #include "service/runtime/state_source.hpp"
 
@@ -40,6 +41,9 @@ struct RuntimeParams {
   /// wander between global solves (with 0.15 s, a quarter of the estimator missions' points timed out
   /// hovering around the 1 mm threshold).
   double tip_filter_time = 0.4;
+  /// The base's tilt from the tool lying flush with the ceiling in contact (ContactLeveling, beyond the
+  /// paper; off in the paper configuration).
+  ContactLevelingParams contact_leveling;
   /// Landed: base within this height of home and slower than landed_speed.
   double landed_height = 0.03;
   double landed_speed = 0.05;
@@ -97,6 +101,7 @@ class MissionRuntime {
   control::NavigationCycle navigation_;
   drivers::SensorBatch batch_;
   SensorHealth sensor_health_;
+  ContactLeveling leveling_;
   CycleRecord record_;
   geometry::RigidTransform X_ST_;
   geometry::RigidTransform X_ST_rest_;
