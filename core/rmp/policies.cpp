@@ -161,7 +161,9 @@ PolicyValue depth_servoing(const PolicyInputs& in, const DepthServoingParams& p)
     return out;
   }
   // Raising the base along z_I by dz shortens the distance by dz: accelerate up by the excess distance.
-  const double distance = in.depth - p.platform_offset;
+  // In flight the platform sits lower than its unloaded height by the springs' sag under its own weight
+  // (the tare, measured on the ground): its top is platform_offset - spring_tare above the depth camera.
+  const double distance = in.depth - (p.platform_offset - in.spring_tare);
   const double v_z_I = in.X_OI.rotation().col(2).dot(in.v_OI_O);  // (R_IO v).z
   out.task.f(kZ) = attractor_accel(distance - p.contact_distance, v_z_I, p.attractor);
   out.task.metric(kZ) = p.weight;

@@ -14,7 +14,7 @@
 //   ee_navigation   p_BT (x, y) = (X_BO X_OI X_IS X_ST).p     target (x, y) in B  commanded EE velocity in B
 //                   (a moving target adds its acceleration and is damped relative to its velocity)
 //   spring_loading  base z in S: compression c = h_0 - z(p_ST) c*                 base velocity along z_S
-//   depth_servoing  base z in I: d = depth - platform offset   contact distance   base velocity along z_I
+//   depth_servoing  base z in I: d = depth - offset + tare     contact distance   base velocity along z_I
 //   ee_following    -(R_OS p_ST) (x, y) in O, horizontal       0                  base minus EE velocity, in O
 //   prism_tracking  d = n . (p_BP - p_BI), n = normalize(e_z x (p_BI - p_B_station)), on I's yaw
 //
@@ -64,7 +64,8 @@ struct PolicyInputs {
   Eigen::Vector2d v_BT_target = Eigen::Vector2d::Zero();
   Eigen::Vector2d a_BT_target = Eigen::Vector2d::Zero();
   /// Compression of the free springs under the platform's own weight [m] (measured on the ground before
-  /// takeoff): spring loading counts the compression from there, as the sequencer does.
+  /// takeoff): spring loading counts the compression from there, as the sequencer does, and depth
+  /// servoing lowers the platform top by it.
   double spring_tare = 0.0;
 };
 

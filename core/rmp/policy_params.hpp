@@ -40,12 +40,19 @@ struct SpringLoadingParams {
 /// Depth servoing: the distance from the platform top to the ceiling toward the contact distance,
 /// executed by the base along I's z.
 struct DepthServoingParams {
-  /// alpha 0.5 m/s^2, c 120 mm: k = 6.0 s^-2 (omega 2.4 rad/s, the impedance controller's Kp of SPEC 6,
-  /// so the base can follow), beta 5 1/s (critical 4.9); saturated approach 0.1 m/s toward the ceiling.
-  AttractorParams attractor{0.5, 5.0, 0.120};
+  /// alpha 1.95 m/s^2, c 30 mm: k = 94 s^-2, beta 19.5 1/s (critical 19.4); saturated approach 0.1 m/s
+  /// toward the ceiling. The target lies past the ceiling, so the approach is still moving when the
+  /// platform touches, at 0.1 s(margin) for the margin between the real contact and the target: with the
+  /// linear region 30 mm that is 22 mm/s even with 9 mm of calibration error (margin 6 mm), and the
+  /// reference goes on at that speed into contact, building force at K = m Kp = 26 N/m times it until
+  /// the sequencer hands over to spring loading. The former c = 120 mm (k = 6 s^-2, alpha 0.5, beta 5)
+  /// crept into contact at 1.2 s^-1 x margin (7 mm/s at a 6 mm margin): the 3 mm the hand-over needs took
+  /// longer than the 15 s DEPTH_SERVO timeout unless noise pushed the springs in (docs/policies.md).
+  AttractorParams attractor{1.95, 19.5, 0.030};
   double weight = 1.0;  ///< metric on z (paper Table 3)
-  /// Depth reading minus this is the platform top's distance to the ceiling [m]: depth camera at I's
-  /// origin, platform top 0.06 + 0.120 m above it (robot nominal geometry).
+  /// Depth reading minus this is the top of the unloaded platform's distance to the ceiling [m]: depth
+  /// camera at I's origin, platform top 0.06 + 0.120 m above it (robot nominal geometry). In flight the
+  /// platform sags by the springs' tare (PolicyInputs::spring_tare), which the policy adds back.
   double platform_offset = 0.180;
   /// Target distance [m]: 15 mm into the ceiling, so contact is made for certain despite a few mm of
   /// calibration error in the depth camera's and the IMU's position; the sequencer hands over to spring

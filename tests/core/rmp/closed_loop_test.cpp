@@ -147,6 +147,34 @@ TEST(ClosedLoop, DepthServoingApproachesTheCeilingToTheContactDistance) {
   }
 }
 
+// The target lies past the ceiling, so the reference should still climb when the platform touches:
+// in contact the base stops and only the reference's further climb, through the impedance controller's
+// K = m Kp = 26 N/m, loads the springs to the 3 mm the sequencer hands over at. With the depth camera
+// 9 mm (three times the IMU origin's 3 mm tolerance) too far from the platform the real contact lies 9 mm
+// beyond the nominal one, 6 mm short of the target.
+TEST(ClosedLoop, DepthServoingStillClimbsWhenThePlatformTouchesLate) {
+  const DepthServoingParams params;
+  PolicyInputs in;
+  in.has_depth = true;
+  const double ceiling = 3.0;
+  const double calibration_error = 0.009;
+  const double z_touch = ceiling - params.platform_offset + calibration_error;
+  double z = z_touch - 0.5;
+  double v = 0.0;
+  double t = 0.0;
+  while (z < z_touch && t < 30.0) {
+    in.X_OI = RigidTransform(Eigen::Vector3d(2.0, 2.0, z));
+    in.v_OI_O = Eigen::Vector3d(0, 0, v);
+    in.depth = ceiling - z;
+    v += resolve_base(depth_servoing(in, params))(2) * kDt;
+    z += v * kDt;
+    t += kDt;
+  }
+  std::printf("depth_servoing from 0.5 m: touches after %.2f s at %.1f mm/s\n", t, v * 1e3);
+  EXPECT_LT(t, 8.0);
+  EXPECT_GT(v, 0.015);  // stated bound: 15 mm/s, 0.4 N/s of spring load
+}
+
 TEST(ClosedLoop, EndEffectorFollowingCentersTheBaseUnderAStillTool) {
   const EeFollowingParams params;
   PolicyInputs in;

@@ -113,9 +113,23 @@ TEST(Policies, DepthServoingApproachesTheContactDistance) {
   in.depth = p.platform_offset + 0.5;  // half a meter to go: up
   EXPECT_GT(depth_servoing(in, p).task.f.z(), 0.0);
   in.depth = p.platform_offset + p.contact_distance;  // at the contact distance, at rest: nothing
-  EXPECT_NEAR(depth_servoing(in, p).task.f.z(), 0.0, 1e-15);
+  // (to rounding: an ulp of the 0.165 m depth through the near-target stiffness of 94 s^-2 is 3e-15)
+  EXPECT_NEAR(depth_servoing(in, p).task.f.z(), 0.0, 1e-14);
   in.depth = p.platform_offset - 0.02;  // pressed in further than the contact distance: down
   EXPECT_LT(depth_servoing(in, p).task.f.z(), 0.0);
+}
+
+TEST(Policies, DepthServoingCountsThePlatformTopWhereTheSpringsSagIt) {
+  // In flight the platform's weight sags the springs by the tare (3 mm here): its top is that much
+  // closer to the depth camera, so the contact distance is reached 3 mm higher up.
+  const DepthServoingParams p;
+  PolicyInputs in = hovering();
+  in.spring_tare = 0.003;
+  in.depth = p.platform_offset - in.spring_tare + p.contact_distance;
+  EXPECT_NEAR(depth_servoing(in, p).task.f.z(), 0.0, 1e-14);
+  in.depth = p.platform_offset + p.contact_distance;  // the unloaded platform would be there: 3 mm to go
+  EXPECT_NEAR(depth_servoing(in, p).task.f.z(), attractor_accel(0.003, 0.0, p.attractor), 1e-12);
+  EXPECT_GT(depth_servoing(in, p).task.f.z(), 0.0);
 }
 
 TEST(Policies, EndEffectorFollowingCentersTheBaseUnderTheTool) {

@@ -71,5 +71,34 @@ TEST(LockstepMission, TheBracketPlanIsMarkedWholeAtMoreThanAHundredPointsPerHour
   }
 }
 
+// Without any disturbance the approach must make contact on its own: every point of the 100 mm square
+// (the first from the transit height, the others after a retract) reaches SPRING_LOAD from DEPTH_SERVO
+// within 10 s, never on the 15 s timeout, for seeds whose calibration errors differ. A depth servo that
+// creeps into contact (and needs noise to load the springs to the hand-over's 3 mm) fails this.
+TEST(LockstepMission, WithoutDisturbanceEveryApproachMakesContactInBoundedTime) {
+  for (std::uint64_t seed : {1000u, 3000u}) {
+    drivers::sim::Scenario scenario = config::load_scenario(kRoot + "/missions/scenarios/default.json");
+    scenario.seed = seed;
+    scenario.disturbance.force_sigma = 0.0;
+    scenario.disturbance.torque_sigma = 0.0;
+    LockstepOptions options = options_for(scenario);
+    options.perfect_state = true;
+    options.max_sim_time = 600.0;
+    const LockstepResult r = run_lockstep_mission("test", load_plan("square-100mm.json"), scenario, options);
+    ASSERT_TRUE(r.finished) << "seed " << seed << ": " << r.end_reason;
+    int approaches = 0;
+    TimeNs approach_start = -1;
+    for (const missions::Transition& t : r.transitions) {
+      if (t.to == missions::Phase::kDepthServo) approach_start = t.t_ns;
+      if (t.from != missions::Phase::kDepthServo) continue;
+      ++approaches;
+      EXPECT_EQ(t.to, missions::Phase::kSpringLoad) << "seed " << seed << ": " << t.reason;
+      EXPECT_LT(to_seconds(t.t_ns - approach_start), 10.0) << "seed " << seed << ", approach " << approaches;
+    }
+    EXPECT_EQ(approaches, 4) << "seed " << seed;  // one per point: no contact lost, no retry
+    EXPECT_EQ(r.report.summary.in, 4u) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace plumbline::runtime
