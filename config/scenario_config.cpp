@@ -114,6 +114,7 @@ void read_physics(const JsonFields& root, Scenario& s) {
 
   const JsonFields d = root.object("disturbance");
   s.disturbance.force_sigma = non_negative(d, "force_sigma_n");
+  s.disturbance.vertical_force_sigma = non_negative(d, "vertical_force_sigma_n");
   s.disturbance.force_tau = positive(d, "force_tau_s");
   s.disturbance.torque_sigma = non_negative(d, "torque_sigma_n_m");
   s.disturbance.torque_tau = positive(d, "torque_tau_s");

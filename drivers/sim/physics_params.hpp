@@ -45,8 +45,10 @@ struct ImpedanceParams {
 };
 
 /// Ornstein-Uhlenbeck disturbance per axis: dx = -x/tau dt + sigma sqrt(2/tau) dW (stationary std sigma).
+/// The force acts in B: force_sigma on x and y, vertical_force_sigma on z.
 struct DisturbanceParams {
-  double force_sigma = 1.3;    ///< [N] per axis (SPEC 6 default 0.3; tuned to E1's free flight, docs/mock-robot.md)
+  double force_sigma = 1.3;    ///< [N] on x and y (SPEC 6 default 0.3; tuned to E1's free flight, docs/mock-robot.md)
+  double vertical_force_sigma = 0.3;  ///< [N] on z (SPEC 6 default; E1's free-flight base error, docs/mock-robot.md)
   double force_tau = 0.5;      ///< [s] (default)
   double torque_sigma = 0.03;  ///< [N m] per axis (default; tuned: E1)
   double torque_tau = 0.5;     ///< [s] (default)

@@ -51,24 +51,30 @@ class Random {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
 
-/// Ornstein-Uhlenbeck process per axis with stationary std sigma and correlation time tau, advanced by
-/// its exact discretization x_{k+1} = a x_k + sigma sqrt(1 - a^2) n_k, a = exp(-dt/tau): stable and
+/// Ornstein-Uhlenbeck process per axis with stationary std sigma_i and correlation time tau, advanced by
+/// its exact discretization x_{k+1} = a x_k + sigma_i sqrt(1 - a^2) n_k, a = exp(-dt/tau): stable and
 /// unbiased for any step. Starts from its stationary distribution.
 class OrnsteinUhlenbeck3 {
  public:
   OrnsteinUhlenbeck3(double sigma, double tau, double dt, Random& random)
-      : a_(std::exp(-dt / tau)), b_(sigma * std::sqrt(1.0 - a_ * a_)) {
-    for (double& x : x_) x = random.normal(sigma);
+      : OrnsteinUhlenbeck3(sigma, sigma, sigma, tau, dt, random) {}
+  OrnsteinUhlenbeck3(double sigma_x, double sigma_y, double sigma_z, double tau, double dt, Random& random)
+      : a_(std::exp(-dt / tau)) {
+    const double sigma[3] = {sigma_x, sigma_y, sigma_z};
+    for (int i = 0; i < 3; ++i) {
+      b_[i] = sigma[i] * std::sqrt(1.0 - a_ * a_);
+      x_[i] = random.normal(sigma[i]);
+    }
   }
   const double* step(Random& random) {
-    for (double& x : x_) x = a_ * x + b_ * random.normal();
+    for (int i = 0; i < 3; ++i) x_[i] = a_ * x_[i] + b_[i] * random.normal();
     return x_;
   }
   const double* value() const { return x_; }
 
  private:
   double a_;
-  double b_;
+  double b_[3] = {0.0, 0.0, 0.0};
   double x_[3] = {0.0, 0.0, 0.0};
 };
 

@@ -35,6 +35,7 @@ TEST(ScenarioConfig, DefaultFileIsTheDefaultScenario) {
   EXPECT_EQ(s.impedance.kd_rot, d.impedance.kd_rot);
   EXPECT_EQ(s.impedance.max_torque, d.impedance.max_torque);
   EXPECT_EQ(s.disturbance.force_sigma, d.disturbance.force_sigma);
+  EXPECT_EQ(s.disturbance.vertical_force_sigma, d.disturbance.vertical_force_sigma);
   EXPECT_EQ(s.disturbance.torque_sigma, d.disturbance.torque_sigma);
   EXPECT_EQ(s.end_effector.k_z, d.end_effector.k_z);
   EXPECT_EQ(s.end_effector.k_lateral, d.end_effector.k_lateral);

@@ -13,6 +13,7 @@ inline Scenario quiet_scenario(double height = 1.5, bool disturbances = false) {
   s.start.yaw = 0.0;  // the sim's tests fly at yaw 0 (reference_in_building's default)
   if (!disturbances) {
     s.disturbance.force_sigma = 0.0;
+    s.disturbance.vertical_force_sigma = 0.0;
     s.disturbance.torque_sigma = 0.0;
   }
   return s;

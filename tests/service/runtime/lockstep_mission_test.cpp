@@ -80,6 +80,7 @@ TEST(LockstepMission, WithoutDisturbanceEveryApproachMakesContactInBoundedTime) 
     drivers::sim::Scenario scenario = config::load_scenario(kRoot + "/missions/scenarios/default.json");
     scenario.seed = seed;
     scenario.disturbance.force_sigma = 0.0;
+    scenario.disturbance.vertical_force_sigma = 0.0;
     scenario.disturbance.torque_sigma = 0.0;
     LockstepOptions options = options_for(scenario);
     options.perfect_state = true;
