@@ -62,6 +62,15 @@ estimation::EstimatorParams estimator_params_from_json(const nlohmann::json& jso
     q.reintegration_threshold = positive(f, "reintegration_threshold", q.reintegration_threshold);
     q.max_iterations = positive_int(f, "max_iterations", q.max_iterations);
     q.initial_trust_region_radius = positive(f, "initial_trust_region_radius", q.initial_trust_region_radius);
+    const std::string solver =
+        f.string("solver", q.solver == estimation::LocalSolver::kCeres ? "ceres" : "block_cholesky");
+    if (solver == "block_cholesky") {
+      q.solver = estimation::LocalSolver::kBlockCholesky;
+    } else if (solver == "ceres") {
+      q.solver = estimation::LocalSolver::kCeres;
+    } else {
+      f.fail("solver", "must be \"block_cholesky\" or \"ceres\", not \"" + solver + "\"");
+    }
   }
   if (root.has("global")) {
     const JsonFields f = root.object("global");

@@ -41,6 +41,17 @@ enum class LocalGraphMode {
   kKeyframe,
 };
 
+/// How the local smoother solves its window (both minimize the same cost functions, losses and manifolds;
+/// tests/core/estimation/local_smoother_solve_test.cpp: equal to 1e-9 for the same iterations).
+enum class LocalSolver {
+  /// Ceres's Levenberg-Marquardt replayed on the window's block structure: the residuals and Jacobians of
+  /// the Problem's cost functions, the normal equations by 15 x 15 blocks of the node chain, a block
+  /// Cholesky eliminating the nodes only the IMU chain touches first (block_cholesky.hpp).
+  kBlockCholesky,
+  /// ceres::Solve with SPARSE_NORMAL_CHOLESKY (the reference; several times slower, its per-solve overhead).
+  kCeres,
+};
+
 /// Local fixed-lag smoother (SPEC 3.1).
 struct LocalSmootherParams {
   /// Keyframe by default: it is as accurate here (tests/core/estimation) at a fraction of the cost.
@@ -75,6 +86,9 @@ struct LocalSmootherParams {
   /// Initial trust-region radius of Ceres's Levenberg-Marquardt: 1e10 makes the first step Gauss-Newton.
   /// Ceres's default 1e4 damps the stiff bias chain until the bias lags by seconds (measured).
   double initial_trust_region_radius = 1e10;
+  /// The solver of update(). Default: the dedicated one, the same minimum at a fraction of the time
+  /// (docs/estimator.md, speed).
+  LocalSolver solver = LocalSolver::kBlockCholesky;
 };
 
 /// Global X_BO graph (SPEC 3.2).

@@ -14,6 +14,7 @@
 #include "core/estimation/global_factors.hpp"
 #include "core/estimation/marginalization.hpp"
 #include "core/estimation/state_blocks.hpp"
+#include "core/estimation/tangent_jacobians.hpp"
 #include "core/geometry/so3.hpp"
 
 namespace plumbline::estimation {
@@ -168,38 +169,6 @@ SolveReport GlobalGraph::update() {
   return report;
 }
 
-namespace {
-
-// The robust loss applied to a residual block's residuals r and Jacobian J as Ceres's Corrector does
-// (ceres/internal/corrector.cc): with s = |r|^2 and rho = loss(s), J <- sqrt(rho') (J - a/s r r^T J) and
-// r <- sqrt(rho') / (1 - a) r, a = 1 - sqrt(1 + 2 s rho''/rho'), the curvature term only where rho'' > 0.
-template <int Rows>
-void correct_for_loss(const double rho[3], double s, Eigen::Matrix<double, Rows, 1>& r, Eigen::Matrix<double, Rows, 6>& J) {
-  const double sqrt_rho1 = std::sqrt(rho[1]);
-  if (s == 0.0 || rho[2] <= 0.0) {
-    J *= sqrt_rho1;
-    r *= sqrt_rho1;
-    return;
-  }
-  const double D = 1.0 + 2.0 * s * rho[2] / rho[1];
-  const double alpha = 1.0 - std::sqrt(D);
-  const double alpha_sq_norm = alpha / s;
-  J = sqrt_rho1 * (J - alpha_sq_norm * r * (r.transpose() * J)).eval();
-  r *= sqrt_rho1 / (1.0 - alpha);
-}
-
-// Tangent Jacobian J_a P of an ambient pose Jacobian (row-major rows x 7), P the manifold's PlusJacobian.
-template <int Rows>
-Eigen::Matrix<double, Rows, 6> to_tangent(const double* ambient, const Eigen::Matrix<double, 7, 6, Eigen::RowMajor>& P) {
-  const Eigen::Map<const Eigen::Matrix<double, Rows, 7, Eigen::RowMajor>> J(ambient);
-  Eigen::Matrix<double, Rows, 6> out;
-  out.template leftCols<3>().noalias() = J.template leftCols<4>() * P.topLeftCorner<4, 3>();
-  out.template rightCols<3>() = J.template rightCols<3>();
-  return out;
-}
-
-}  // namespace
-
 double GlobalGraph::evaluate(bool with_jacobians) {
   const int m = num_nodes();
   if (with_jacobians) {
@@ -207,7 +176,7 @@ double GlobalGraph::evaluate(bool with_jacobians) {
     normal_coupling_.assign(m, Matrix6::Zero());
     normal_gradient_.assign(m, Vector6::Zero());
   }
-  using PlusJacobian = Eigen::Matrix<double, 7, 6, Eigen::RowMajor>;
+  using PlusJacobian = PosePlusJacobian;
   double cost = 0.0;
   double raw_sum2 = 0.0;
   int raw_count = 0;
@@ -233,7 +202,7 @@ double GlobalGraph::evaluate(bool with_jacobians) {
       cost += 0.5 * rho[0];
       if (!with_jacobians) continue;
       Eigen::Matrix<double, 3, 6> J = to_tangent<3>(Ja.data(), P);
-      correct_for_loss<3>(rho, sq, r, J);
+      correct_for_loss<3, 6>(rho, sq, r, J);
       Hkk.noalias() += J.transpose() * J;
       normal_gradient_[k].noalias() += J.transpose() * r;
     }

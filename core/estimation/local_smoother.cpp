@@ -7,6 +7,7 @@
 #include <ceres/loss_function.h>
 
 #include "core/estimation/local_factors.hpp"
+#include "core/estimation/local_smoother_nodes.hpp"
 #include "core/estimation/marginalization.hpp"
 #include "core/estimation/state_blocks.hpp"
 
@@ -20,22 +21,6 @@ constexpr TimeNs kNodeMergeToleranceNs = 200'000;
 constexpr std::size_t kMaxPending = 64;
 
 }  // namespace
-
-struct LocalSmoother::Link {
-  Node* to = nullptr;
-  std::unique_ptr<ImuPreintegration> pre;
-  ImuFactor* factor = nullptr;
-  ceres::ResidualBlockId imu_id = nullptr;
-  ceres::ResidualBlockId bias_id = nullptr;
-};
-
-struct LocalSmoother::Node {
-  TimeNs t_ns = 0;
-  double pose[kPoseSize] = {0, 0, 0, 1, 0, 0, 0};
-  double vel[kVelocitySize] = {0, 0, 0};
-  double bias[kBiasSize] = {0, 0, 0, 0, 0, 0};
-  std::unique_ptr<Link> next;
-};
 
 LocalSmoother::LocalSmoother(const ImuNoiseParams& imu, const LocalSmootherParams& params,
                              const geometry::RobotExtrinsics& extrinsics)
@@ -113,8 +98,8 @@ void LocalSmoother::link(Node* from, Node* to) {
   integrate_imu(from->t_ns, to->t_ns, l->pre.get());
   l->factor = new ImuFactor(l->pre.get(), imu_.gravity);
   l->imu_id = problem_->AddResidualBlock(l->factor, nullptr, from->pose, from->vel, from->bias, to->pose, to->vel);
-  l->bias_id = problem_->AddResidualBlock(new BiasRandomWalkFactor(imu_, std::max(l->pre->dt(), 1e-6)), nullptr,
-                                          from->bias, to->bias);
+  l->bias_factor = new BiasRandomWalkFactor(imu_, std::max(l->pre->dt(), 1e-6));
+  l->bias_id = problem_->AddResidualBlock(l->bias_factor, nullptr, from->bias, to->bias);
   from->next = std::move(l);
 }
 
@@ -191,6 +176,7 @@ void LocalSmoother::initialize(const VioSample& sample) {
       Eigen::Vector3d::Constant(imu_.accel_turn_on_bias), Eigen::Vector3d::Constant(imu_.gyro_turn_on_bias);
   Eigen::MatrixXd L = sigma.cwiseInverse().asDiagonal();
   auto prior = LinearPrior::from_sqrt_information({raw->pose, raw->vel, raw->bias}, {7, 3, 6}, {6, 3, 6}, L);
+  prior_factor_ = prior.get();
   prior_id_ = problem_->AddResidualBlock(prior.release(), nullptr, raw->pose, raw->vel, raw->bias);
   nodes_.push_back(std::move(node));
   vio_samples_[sample.t_ns] = {sample.X_OV, raw};
@@ -276,8 +262,9 @@ bool LocalSmoother::process_vio(const VioSample& sample) {
       const geometry::RigidTransform Z = prev.first.inverse() * sample.X_OV;
       auto* f = new VioBetweenFactor(Z, extrinsics_.X_IV, params_.vio_sigma_rotation, params_.vio_sigma_translation);
       Node* a = const_cast<Node*>(prev.second);
-      const auto id = problem_->AddResidualBlock(f, new ceres::HuberLoss(params_.vio_huber_sigmas), a->pose, n->pose);
-      measurement_factors_.push_back({id, a, n});
+      auto* loss = new ceres::HuberLoss(params_.vio_huber_sigmas);
+      const auto id = problem_->AddResidualBlock(f, loss, a->pose, n->pose);
+      measurement_factors_.push_back({id, a, n, f, loss});
     }
   }
   vio_samples_[sample.t_ns] = {sample.X_OV, n};
@@ -305,28 +292,44 @@ bool LocalSmoother::process_prism(const PrismSample& sample, const Eigen::Matrix
       const Eigen::Vector3d d_O = R_BO.transpose() * (sample.p_BP - prev.first);
       auto* f = new PrismDisplacementFactor(d_O, extrinsics_.p_IP, std::sqrt(2.0) * params_.prism_sigma);
       Node* a = const_cast<Node*>(prev.second);
-      const auto id =
-          problem_->AddResidualBlock(f, new ceres::CauchyLoss(params_.prism_cauchy_sigmas), a->pose, n->pose);
-      measurement_factors_.push_back({id, a, n});
+      auto* loss = new ceres::CauchyLoss(params_.prism_cauchy_sigmas);
+      const auto id = problem_->AddResidualBlock(f, loss, a->pose, n->pose);
+      measurement_factors_.push_back({id, a, n, f, loss});
     }
   }
   prism_samples_[sample.t_ns] = {sample.p_BP, n};
   return true;
 }
 
-SolveReport LocalSmoother::update() { return update_with(solver_options()); }
+SolveReport LocalSmoother::update() {
+  if (params_.solver == LocalSolver::kCeres) return update_with(solver_options());
+  if (!initialized()) return {};
+  prepare_update();
+  SolveReport report = solve_block_cholesky(params_.max_iterations);
+  finish_update(report);
+  return report;
+}
+
+void LocalSmoother::prepare_update() {
+  if (params_.mode == LocalGraphMode::kKeyframe && latest_imu_ns() - nodes_.back()->t_ns >= params_.update_period_ns) {
+    insert_node(latest_imu_ns());
+  }
+}
 
 SolveReport LocalSmoother::update_with(const ceres::Solver::Options& options) {
   SolveReport report;
   if (!initialized()) return report;
-  if (params_.mode == LocalGraphMode::kKeyframe && latest_imu_ns() - nodes_.back()->t_ns >= params_.update_period_ns) {
-    insert_node(latest_imu_ns());
-  }
+  prepare_update();
   ceres::Solver::Summary summary;
   ceres::Solve(options, problem_.get(), &summary);
   report.iterations = static_cast<int>(summary.iterations.size()) - 1;
   report.solver_time_s = summary.total_time_in_seconds;
   report.converged = summary.termination_type == ceres::CONVERGENCE;
+  finish_update(report);
+  return report;
+}
+
+void LocalSmoother::finish_update(SolveReport& report) {
   // Re-integrate where the bias moved beyond what the first-order correction is trusted for.
   for (const auto& node : nodes_) {
     if (!node->next) continue;
@@ -340,7 +343,6 @@ SolveReport LocalSmoother::update_with(const ceres::Solver::Options& options) {
   marginalize_old();
   report.marginalized = before - num_nodes();
   report.nodes = num_nodes();
-  return report;
 }
 
 void LocalSmoother::marginalize_old() {
@@ -390,6 +392,7 @@ void LocalSmoother::marginalize_front(std::size_t count) {
   measurement_factors_ = std::move(kept);
   if (prior_id_ != nullptr) problem_->RemoveResidualBlock(prior_id_);
   prior_id_ = nullptr;
+  prior_factor_ = nullptr;
   for (std::size_t i = 0; i < count; ++i) unlink(nodes_[i].get());
   for (double* b : removed_blocks) problem_->RemoveParameterBlock(b);
   for (auto it = vio_samples_.begin(); it != vio_samples_.end();) {
@@ -401,6 +404,7 @@ void LocalSmoother::marginalize_front(std::size_t count) {
   nodes_.erase(nodes_.begin(), nodes_.begin() + static_cast<long>(count));
   if (prior) {
     std::vector<double*> blocks = prior->blocks();
+    prior_factor_ = prior.get();
     prior_id_ = problem_->AddResidualBlock(prior.release(), nullptr, blocks);
   }
 }

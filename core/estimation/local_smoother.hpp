@@ -11,7 +11,8 @@
 // stamps (splitting the IMU interval a late measurement falls into) and at least one per optimization
 // period, so it needs no time approximation at all.
 //
-// update() optimizes (warm started from the previous solution, the Problem kept alive between updates),
+// update() optimizes (warm started from the previous solution, the Problem kept alive between updates;
+// by default with the dedicated solve below, else ceres::Solve),
 // re-integrates IMU factors whose bias estimate moved beyond the threshold, then marginalizes the nodes
 // older than the window. latest() is the newest node propagated with every IMU sample since: the 200 Hz
 // output between optimizations.
@@ -20,6 +21,15 @@
 // oldest node in the window is rejected (counted by reason, RejectReason), as are duplicates, prism samples
 // before a global rotation is known and out-of-order IMU samples. Everything is deterministic for a given
 // input sequence (single-threaded Ceres, ordered containers).
+//
+// Dedicated solve (LocalSolver::kBlockCholesky, the default): Ceres's trust-region Levenberg-Marquardt as
+// ceres::Solve runs it with solver_options() (Jacobi scaling fixed at the first evaluation, the LM
+// diagonal clamped to [1e-6, 1e32] over the radius, the radius grown by 1 / max(1/3, 1 - (2 rho - 1)^3)
+// on success and halved, then quartered, on failure, the function, parameter and gradient tolerances,
+// a converged candidate not taken), on the residuals and Jacobians of the Problem's own cost functions,
+// robust losses (Ceres's corrector) and PoseManifold, with the damped normal equations solved by
+// block_cholesky.hpp instead of CHOLMOD. Ceres's per-solve work (a reduced program, orderings, the
+// symbolic analysis, its evaluator's bookkeeping) was most of an update.
 
 #include <array>
 #include <cstdint>
@@ -33,6 +43,7 @@
 #include <ceres/solver.h>
 
 #include "core/common/measurements.hpp"
+#include "core/estimation/block_cholesky.hpp"
 #include "core/estimation/estimator_params.hpp"
 #include "core/estimation/imu_preintegration.hpp"
 #include "core/estimation/nav_state.hpp"
@@ -43,6 +54,7 @@ namespace plumbline::estimation {
 
 class LinearPrior;
 class ImuFactor;
+class BiasRandomWalkFactor;
 
 enum class RejectReason : int {
   kTooOld = 0,           ///< older than the oldest node of the window (already marginalized)
@@ -77,8 +89,10 @@ class LocalSmoother {
 
   /// One optimization and marginalization step (the caller runs it at 30 Hz).
   SolveReport update();
-  /// Optimizes with the given options instead of the configured ones (benchmarks, the equivalence test).
+  /// Optimizes with ceres::Solve and the given options instead of the configured solver (benchmarks, tests).
   SolveReport update_with(const ceres::Solver::Options& options);
+  /// The options ceres::Solve runs with (LocalSolver::kCeres); the dedicated solve replays them.
+  ceres::Solver::Options solver_options() const;
 
   bool initialized() const { return !nodes_.empty(); }
   /// The newest state propagated to the latest IMU stamp. Requires initialized().
@@ -111,7 +125,6 @@ class LocalSmoother {
   void integrate_imu(TimeNs t0, TimeNs t1, ImuPreintegration* pre) const;
   NavState propagate_to(NavState state, TimeNs t) const;
   TimeNs latest_imu_ns() const { return imu_buffer_.empty() ? 0 : imu_buffer_.back().t_ns; }
-  ceres::Solver::Options solver_options() const;
   NavState node_state(const Node& n) const;
   void initialize(const VioSample& sample);
   bool accept_or_wait(TimeNs t, int kind, const VioSample* vio, const PrismSample* prism,
@@ -123,6 +136,17 @@ class LocalSmoother {
   /// Marginalizes the `count` oldest nodes into the prior (count + 2 <= nodes).
   void marginalize_front(std::size_t count);
   void reject(RejectReason r) { ++rejected_[static_cast<int>(r)]; }
+  /// Inserts the keyframe of this update if due (keyframe mode).
+  void prepare_update();
+  /// Re-integration and marginalization after a solve; completes the report.
+  void finish_update(SolveReport& report);
+  /// The dedicated solve (local_smoother_solve.cpp).
+  SolveReport solve_block_cholesky(int max_iterations);
+  /// Numbers the nodes, lays out the normal equations' pattern and elimination order.
+  void analyze_window();
+  /// The cost at the current state; with Jacobians also H and g (normal_, gradient_) and the max norm
+  /// of |x - Plus(x, -g)| (Ceres's gradient measure).
+  double evaluate(bool with_jacobians, double* gradient_max_norm);
 
   ImuNoiseParams imu_;
   LocalSmootherParams params_;
@@ -136,12 +160,33 @@ class LocalSmoother {
     ceres::ResidualBlockId id;
     const Node* a;
     const Node* b;
+    const ceres::CostFunction* cost;  // 6 residuals (VIO) or 3 (prism), on the poses of a and b
+    const ceres::LossFunction* loss;
   };
   std::vector<MeasurementFactor> measurement_factors_;
   std::map<TimeNs, std::pair<geometry::RigidTransform, const Node*>> vio_samples_;
   std::map<TimeNs, std::pair<Eigen::Vector3d, const Node*>> prism_samples_;
   ceres::ResidualBlockId prior_id_ = nullptr;
+  const LinearPrior* prior_factor_ = nullptr;
   std::array<std::int64_t, kNumRejectReasons> rejected_{};
+  // The dedicated solve's normal equations and work vectors, kept between updates.
+  using NodeVector = BlockCholesky::Vector;
+  BlockCholesky normal_;
+  std::vector<NodeVector> gradient_;
+  std::vector<NodeVector> scaling_;
+  std::vector<NodeVector> lm_diagonal_;
+  std::vector<NodeVector> damping_;
+  std::vector<NodeVector> step_;
+  std::vector<NodeVector> model_;
+  std::vector<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>> plus_jacobians_;
+  std::vector<double> saved_state_;
+  struct PriorBlock {
+    int node;
+    int offset;   // in the node's 15-vector: pose 0, velocity 6, bias 9
+    int tangent;  // 6, 3 or 6
+    int ambient;  // 7, 3 or 6
+  };
+  std::vector<PriorBlock> prior_layout_;
 };
 
 }  // namespace plumbline::estimation

@@ -89,9 +89,10 @@ const plumbline::testing::SyntheticFlight& bench_flight() {
 }
 
 struct LocalFeeder {
-  explicit LocalFeeder(LocalGraphMode mode) {
+  LocalFeeder(LocalGraphMode mode, LocalSolver solver) {
     LocalSmootherParams params;
     params.mode = mode;
+    params.solver = solver;
     smoother = std::make_unique<LocalSmoother>(ImuNoiseParams{}, params, bench_flight().extrinsics());
   }
   /// Feeds events up to the next update time; false when the flight is over.
@@ -113,8 +114,10 @@ struct LocalFeeder {
   TimeNs next_update = 0;
 };
 
-void local_update(benchmark::State& state, LocalGraphMode mode, bool stock) {
-  auto feeder = std::make_unique<LocalFeeder>(mode);
+// solver: the configured one (the dedicated solve by default) or ceres::Solve with the configured options;
+// stock: ceres::Solve with Ceres's default options.
+void local_update(benchmark::State& state, LocalGraphMode mode, LocalSolver solver, bool stock = false) {
+  auto feeder = std::make_unique<LocalFeeder>(mode, solver);
   for (int i = 0; i < 45; ++i) {  // 1.5 s: a full window, marginalization running
     feeder->feed();
     feeder->smoother->update();
@@ -124,7 +127,7 @@ void local_update(benchmark::State& state, LocalGraphMode mode, bool stock) {
   for (auto _ : state) {
     state.PauseTiming();
     if (!feeder->feed()) {
-      feeder = std::make_unique<LocalFeeder>(mode);
+      feeder = std::make_unique<LocalFeeder>(mode, solver);
       for (int i = 0; i < 45; ++i) {
         feeder->feed();
         feeder->smoother->update();
@@ -144,12 +147,29 @@ void local_update(benchmark::State& state, LocalGraphMode mode, bool stock) {
   tail.report(state, 1e3);  // ms
 }
 
-void BM_LocalSmootherUpdate_paper(benchmark::State& state) { local_update(state, LocalGraphMode::kPaper, false); }
-void BM_LocalSmootherUpdate_keyframe(benchmark::State& state) { local_update(state, LocalGraphMode::kKeyframe, false); }
-void BM_LocalSmootherUpdate_paper_stock(benchmark::State& state) { local_update(state, LocalGraphMode::kPaper, true); }
+constexpr LocalSolver kDefaultSolver = LocalSmootherParams{}.solver;
+void BM_LocalSmootherUpdate_paper(benchmark::State& state) { local_update(state, LocalGraphMode::kPaper, kDefaultSolver); }
+void BM_LocalSmootherUpdate_keyframe(benchmark::State& state) {
+  local_update(state, LocalGraphMode::kKeyframe, kDefaultSolver);
+}
+void BM_LocalSmootherUpdate_paper_stock(benchmark::State& state) {
+  local_update(state, LocalGraphMode::kPaper, LocalSolver::kCeres, true);
+}
+// The same updates through ceres::Solve with the configured options (LocalSolver::kCeres): the dedicated
+// solve's gain as a ratio measured in one run.
+void BM_LocalSmootherUpdate_paper_ceres(benchmark::State& state) {
+  local_update(state, LocalGraphMode::kPaper, LocalSolver::kCeres);
+}
+void BM_LocalSmootherUpdate_keyframe_ceres(benchmark::State& state) {
+  local_update(state, LocalGraphMode::kKeyframe, LocalSolver::kCeres);
+}
 BENCHMARK(BM_LocalSmootherUpdate_paper)->Name("BM_LocalSmootherUpdate/paper")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalSmootherUpdate_keyframe)->Name("BM_LocalSmootherUpdate/keyframe")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalSmootherUpdate_paper_stock)->Name("BM_LocalSmootherUpdate/paper_stock")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalSmootherUpdate_paper_ceres)->Name("BM_LocalSmootherUpdate/paper_ceres")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalSmootherUpdate_keyframe_ceres)
+    ->Name("BM_LocalSmootherUpdate/keyframe_ceres")
+    ->Unit(benchmark::kMillisecond);
 
 // The global graph fed with the flight's prism samples matched with the true local state (the local
 // smoother is not what this measures); each update follows 1/5 s of measurements.

@@ -1,0 +1,84 @@
+#pragma once
+// A sparse symmetric positive definite matrix of 15 x 15 blocks (one block row per node of the local
+// window: [dphi, dp, dv, db_a, db_g] tangent) and its Cholesky factorization, for the normal equations of
+// the local smoother's dedicated solve (local_smoother.hpp).
+//
+// analyze() takes the block pattern (the node pairs some factor couples) and an elimination order, and
+// computes the pattern of the factor by the elimination game: eliminating a node couples every pair of
+// its not yet eliminated neighbours. With the nodes that only the IMU chain touches eliminated first, each
+// run of them between two measurement nodes condenses into one link of those two (fill: one block per
+// eliminated node), and what remains is a narrow band over the measurement nodes; the time order alone
+// would fill the whole band a measurement factor spans (7 to 13 nodes in paper mode).
+// factorize() is the right-looking block Cholesky H = U^T U on that pattern (U_pp = chol(H_pp)^T,
+// U_pq = U_pp^-T H_pq, H_qr -= U_pq^T U_pr), with fixed-size Eigen blocks; solve() the two triangular
+// sweeps. The assembled matrix stays untouched, so a damped retry factors it again.
+
+#include <utility>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace plumbline::estimation {
+
+class BlockCholesky {
+ public:
+  static constexpr int kBlock = 15;
+  using Block = Eigen::Matrix<double, kBlock, kBlock>;
+  using Vector = Eigen::Matrix<double, kBlock, 1>;
+
+  /// n block rows; `pairs` the coupled (i, j), i != j, in any order and with repeats; `order` a
+  /// permutation of 0..n-1, the elimination order.
+  void analyze(int n, const std::vector<std::pair<int, int>>& pairs, const std::vector<int>& order);
+
+  /// Zeroes the assembled matrix (keeps the pattern).
+  void set_zero();
+  /// The assembled diagonal block of node i.
+  Block& diagonal(int i) { return blocks_[diag_index_[pos_[i]]]; }
+  const Block& diagonal(int i) const { return blocks_[diag_index_[pos_[i]]]; }
+  /// Adds M to the block (i, j) of the assembled matrix and M^T to (j, i); i != j, a pair of analyze().
+  template <typename Derived>
+  void add_coupling(int i, int j, const Eigen::MatrixBase<Derived>& M, int row = 0, int col = 0);
+  /// y = H x with the assembled matrix.
+  void multiply(const std::vector<Vector>& x, std::vector<Vector>& y) const;
+  /// Scales the assembled matrix to S H S, S = diag(s) (s per node).
+  void scale(const std::vector<Vector>& s);
+
+  /// Factors H + diag(damping) (damping per node, may be empty for none); false if not positive definite.
+  bool factorize(const std::vector<Vector>& damping);
+  /// Solves (H + diag(damping)) x = b with the last factorization, in place.
+  void solve(std::vector<Vector>& b) const;
+
+  int size() const { return n_; }
+
+ private:
+  /// Index in blocks_ of the stored block of positions (p, q), p < q (must exist).
+  int find(int p, int q) const;
+
+  int n_ = 0;
+  std::vector<int> pos_;                 // node -> position in the elimination order
+  std::vector<int> node_;                // position -> node
+  std::vector<std::vector<int>> upper_;  // position p -> positions q > p of its row in the factor, sorted
+  std::vector<int> diag_index_;          // position -> its diagonal block in blocks_
+  std::vector<int> row_start_;           // position -> index in blocks_ of (p, upper_[p][0])
+  std::vector<Block> blocks_;            // the assembled matrix (its upper half) on the factor's pattern
+  std::vector<Block> factor_;            // U, same layout
+  std::vector<Eigen::LLT<Block>> llt_;   // chol(H_pp) per position, U_pp = L^T
+  // For each position p, the targets of H_qr -= U_pq^T U_pr for the pairs (a <= b) of upper_[p]:
+  // triples (index of U_pq, index of U_pr, target index) flattened, and where each position's begin.
+  std::vector<int> updates_;
+  std::vector<int> update_start_;
+};
+
+template <typename Derived>
+void BlockCholesky::add_coupling(int i, int j, const Eigen::MatrixBase<Derived>& M, int row, int col) {
+  const int p = pos_[i];
+  const int q = pos_[j];
+  if (p < q) {
+    blocks_[(find(p, q))].block(row, col, M.rows(), M.cols()) += M;
+  } else {
+    blocks_[find(q, p)].block(col, row, M.cols(), M.rows()) += M.transpose();
+  }
+}
+
+}  // namespace plumbline::estimation
