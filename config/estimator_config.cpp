@@ -54,6 +54,19 @@ estimation::EstimatorParams estimator_params_from_json(const nlohmann::json& jso
     q.vio_sigma_rotation = positive(f, "vio_sigma_rotation", q.vio_sigma_rotation);
     q.vio_sigma_translation = positive(f, "vio_sigma_translation", q.vio_sigma_translation);
     q.vio_huber_sigmas = positive(f, "vio_huber_sigmas", q.vio_huber_sigmas);
+    const std::string vio_factor =
+        f.string("vio_factor", q.vio_factor == estimation::VioFactorModel::kBetween ? "between" : "absolute");
+    if (vio_factor == "between") {
+      q.vio_factor = estimation::VioFactorModel::kBetween;
+    } else if (vio_factor == "absolute") {
+      q.vio_factor = estimation::VioFactorModel::kAbsolute;
+    } else {
+      f.fail("vio_factor", "must be \"between\" or \"absolute\", not \"" + vio_factor + "\"");
+    }
+    q.vio_white_translation = positive(f, "vio_white_translation", q.vio_white_translation);
+    q.vio_white_yaw = positive(f, "vio_white_yaw", q.vio_white_yaw);
+    q.vio_jump_gate_translation = positive(f, "vio_jump_gate_translation", q.vio_jump_gate_translation);
+    q.vio_jump_gate_yaw = positive(f, "vio_jump_gate_yaw", q.vio_jump_gate_yaw);
     q.prism_sigma = positive(f, "prism_sigma", q.prism_sigma);
     q.prism_cauchy_sigmas = positive(f, "prism_cauchy_sigmas", q.prism_cauchy_sigmas);
     q.initial_sigma_position = positive(f, "initial_sigma_position", q.initial_sigma_position);

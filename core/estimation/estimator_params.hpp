@@ -41,6 +41,17 @@ enum class LocalGraphMode {
   kKeyframe,
 };
 
+/// How the local smoother uses the VIO samples.
+enum class VioFactorModel {
+  /// A between factor on each consecutive pair (SPEC 3.1, the paper): the relative pose. Each sample's own
+  /// white noise enters two pairs with opposite signs, a correlation the independent factors do not model.
+  kBetween,
+  /// Each sample as a measurement of X_OI X_IV in O itself, position and yaw (VioAbsoluteFactor), with the
+  /// sample's white noise: O is the VIO's frame, whose drift against B is the global graph's to follow.
+  /// A jump of the VIO frame (relocalization) is taken out before the factor (LocalSmoother, rebasing).
+  kAbsolute,
+};
+
 /// How the local smoother solves its window (both minimize the same cost functions, losses and manifolds;
 /// tests/core/estimation/local_smoother_solve_test.cpp: equal to 1e-9 for the same iterations).
 enum class LocalSolver {
@@ -66,6 +77,18 @@ struct LocalSmootherParams {
   /// by 1.7 deg in 30 s (measured on the synthetic flight), far more than a T265 drifts.
   double vio_sigma_rotation = 2e-4;
   double vio_sigma_translation = 2e-4;
+  /// The VIO factor (VioFactorModel). Default: absolute, the per-sample white noise then averages over the
+  /// window instead of moving it (docs/estimator.md); the paper configuration keeps the between factor.
+  VioFactorModel vio_factor = VioFactorModel::kAbsolute;
+  /// Absolute model: white noise of one VIO sample, position [m] and yaw [rad]. Default: the mock robot's
+  /// VIO (1 mm, 1 mrad); the frame's drift over the 0.5 s window (0.2 mm at most) is below it.
+  double vio_white_translation = 1e-3;
+  double vio_white_yaw = 1e-3;
+  /// Absolute model: a sample this far from the prediction [m, rad], within kVioJumpCheckGap of the
+  /// previous one, is a jump of the VIO frame; the frame is rebased so the sample meets the prediction.
+  /// Default: 10 sigma of the white noise in position, 20 in yaw.
+  double vio_jump_gate_translation = 1e-2;
+  double vio_jump_gate_yaw = 2e-2;
   /// Huber threshold of the VIO factor in sigmas (robust against VIO glitches). Default: 3 sigma.
   double vio_huber_sigmas = 3.0;
   /// Total-station 1-sigma per measurement [m]: 1.5 mm pointing plus 0.4 mrad beam divergence at a

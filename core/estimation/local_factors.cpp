@@ -155,6 +155,35 @@ bool VioBetweenFactor::Evaluate(double const* const* parameters, double* residua
   return true;
 }
 
+VioAbsoluteFactor::VioAbsoluteFactor(const geometry::RigidTransform& X_OV_measured,
+                                     const geometry::RigidTransform& X_IV, double sigma_yaw,
+                                     double sigma_translation)
+    : R_OV_(X_OV_measured.rotation()),
+      p_OV_(X_OV_measured.translation()),
+      R_IV_(X_IV.rotation()),
+      p_IV_(X_IV.translation()),
+      inv_sigma_yaw_(1.0 / sigma_yaw),
+      inv_sigma_translation_(1.0 / sigma_translation) {}
+
+bool VioAbsoluteFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Matrix3d R = pose_rotation(parameters[0]);
+  const Vector3d p = pose_translation(parameters[0]);
+  // Left error in O: R_OI R_IV = E R_OV, so its z component is the yaw difference about O's vertical.
+  const Matrix3d E = R * R_IV_ * R_OV_.transpose();
+  const Vector3d e = log_so3(E);
+  Eigen::Map<Eigen::Vector4d> r(residuals);
+  r[0] = inv_sigma_yaw_ * e.z();
+  r.tail<3>() = inv_sigma_translation_ * (p + R * p_IV_ - p_OV_);
+  if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+  // R Exp(dphi) R_IV R_OV^T = E Exp(R_OV R_IV^T dphi).
+  Eigen::Matrix<double, 4, 6> J = Eigen::Matrix<double, 4, 6>::Zero();
+  J.block<1, 3>(0, 0) = inv_sigma_yaw_ * (right_jacobian_inverse_so3(e) * R_OV_ * R_IV_.transpose()).row(2);
+  J.block<3, 3>(1, 0) = -inv_sigma_translation_ * R * hat(p_IV_);
+  J.block<3, 3>(1, 3) = inv_sigma_translation_ * Matrix3d::Identity();
+  pose_jacobian_to_ambient<4>(parameters[0], J, jacobians[0]);
+  return true;
+}
+
 PrismDisplacementFactor::PrismDisplacementFactor(const Vector3d& d_O_measured, const Vector3d& p_IP, double sigma)
     : d_O_(d_O_measured), p_IP_(p_IP), inv_sigma_(1.0 / sigma) {}
 

@@ -16,6 +16,11 @@
 //
 // VIO between factor: measured Z = X_OV(k)^-1 X_OV(k+1), predicted P = (X_OI(k) X_IV)^-1 (X_OI(k+1) X_IV);
 //   E = Z^-1 P,  r = [Log(R_E); p_E]   (a 6-D tangent residual of SO(3) x R^3).
+// VIO absolute factor (absolute VIO model, LocalSmootherParams::vio_factor): the VIO pose X_OV(k) itself,
+// white noise on each sample, against the predicted X_OI(k) X_IV, on position and yaw only:
+//   r = [ e_z^T Log(R_OI R_IV R_OV^T) / sigma_yaw ;  (p_OI + R_OI p_IV - p_OV) / sigma_p ].
+// Tilt is left to the IMU's gravity: the VIO's tilt carries its mount error (a few mrad), and positions
+// in O depend on R_OI only through the short lever p_IV, so the mount rotation stays out of the tilt.
 // Total-station displacement factor: the measured prism displacement rotated into O with the latest
 // global rotation, d_O = R_BO^T (p_BP(k+1) - p_BP(k)), against the predicted p_OP = p_OI + R_OI p_IP:
 //   r = d_O - (p_OP(k+1) - p_OP(k)).
@@ -71,6 +76,22 @@ class VioBetweenFactor final : public ceres::SizedCostFunction<6, 7, 7> {
   Eigen::Matrix3d R_IV_;
   Eigen::Vector3d p_IV_;
   double inv_sigma_rotation_;
+  double inv_sigma_translation_;
+};
+
+/// Parameters: pose_k [7]. Residuals: yaw, then position.
+class VioAbsoluteFactor final : public ceres::SizedCostFunction<4, 7> {
+ public:
+  VioAbsoluteFactor(const geometry::RigidTransform& X_OV_measured, const geometry::RigidTransform& X_IV,
+                    double sigma_yaw, double sigma_translation);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Eigen::Matrix3d R_OV_;
+  Eigen::Vector3d p_OV_;
+  Eigen::Matrix3d R_IV_;
+  Eigen::Vector3d p_IV_;
+  double inv_sigma_yaw_;
   double inv_sigma_translation_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <stdexcept>
 
 #include <ceres/loss_function.h>
@@ -10,6 +11,7 @@
 #include "core/estimation/local_smoother_nodes.hpp"
 #include "core/estimation/marginalization.hpp"
 #include "core/estimation/state_blocks.hpp"
+#include "core/geometry/so3.hpp"
 
 namespace plumbline::estimation {
 namespace {
@@ -19,6 +21,9 @@ namespace {
 constexpr TimeNs kNodeMergeToleranceNs = 200'000;
 // Bound on measurements waiting for the IMU to cover them (about 0.5 s of VIO and prism samples).
 constexpr std::size_t kMaxPending = 64;
+// Absolute VIO model: a sample more than this after the previous one (six frames) resumes the VIO after a
+// gap and is rebased onto the prediction; one more than this after the last solve is not checked at all.
+constexpr TimeNs kVioJumpCheckGapNs = 200 * kNsPerMillisecond;
 
 }  // namespace
 
@@ -180,6 +185,39 @@ void LocalSmoother::initialize(const VioSample& sample) {
   prior_id_ = problem_->AddResidualBlock(prior.release(), nullptr, raw->pose, raw->vel, raw->bias);
   nodes_.push_back(std::move(node));
   vio_samples_[sample.t_ns] = {sample.X_OV, raw};
+  newest_vio_ns_ = sample.t_ns;
+  if (params_.vio_factor == VioFactorModel::kAbsolute) add_vio_absolute(sample.X_OV, raw);
+}
+
+void LocalSmoother::add_vio_absolute(const geometry::RigidTransform& X_OV, Node* n) {
+  auto* f = new VioAbsoluteFactor(X_OV, extrinsics_.X_IV, params_.vio_white_yaw, params_.vio_white_translation);
+  auto* loss = new ceres::HuberLoss(params_.vio_huber_sigmas);
+  const auto id = problem_->AddResidualBlock(f, loss, n->pose);
+  measurement_factors_.push_back({id, n, nullptr, f, loss});
+}
+
+geometry::RigidTransform LocalSmoother::rebased_vio(const VioSample& sample, const Node& n) {
+  geometry::RigidTransform X_OV = X_rebase_ * sample.X_OV;
+  // The prediction is only as good as the last solve: after a backlog (no update for a while) the nodes
+  // are dead reckoned from unknown biases, so nothing is rebased until the next solve.
+  const TimeNs t_prev = newest_vio_ns_;
+  newest_vio_ns_ = std::max(newest_vio_ns_, sample.t_ns);
+  if (sample.t_ns <= t_prev || sample.t_ns - solved_until_ns_ > kVioJumpCheckGapNs) return X_OV;
+  const geometry::RigidTransform X_pred = pose_from_block(n.pose) * extrinsics_.X_IV;
+  const Eigen::Vector3d dp = X_pred.translation() - X_OV.translation();
+  const double dyaw = geometry::log_so3(X_pred.rotation() * X_OV.rotation().transpose()).z();
+  const bool yaw_jump = std::abs(dyaw) > params_.vio_jump_gate_yaw;
+  // The first sample after a gap resumes where the state went meanwhile (IMU and prism): what the VIO's
+  // frame moved against it during the gap is left to the global graph, as its drift, instead of moving the
+  // state (and the pen tip in B) at once.
+  const bool resume = sample.t_ns - t_prev > kVioJumpCheckGapNs;
+  if (!resume && dp.norm() <= params_.vio_jump_gate_translation && !yaw_jump) return X_OV;
+  // X_J takes the sample onto the prediction: a yaw about the sample's position, then the shift.
+  const Eigen::Matrix3d R_J = yaw_jump ? geometry::rotation_z(dyaw) : Eigen::Matrix3d::Identity();
+  const geometry::RigidTransform X_J(R_J, X_pred.translation() - R_J * X_OV.translation());
+  X_rebase_ = X_J * X_rebase_;
+  ++vio_rebases_;
+  return X_J * X_OV;
 }
 
 bool LocalSmoother::add_imu(const ImuSample& sample) {
@@ -255,6 +293,12 @@ bool LocalSmoother::process_vio(const VioSample& sample) {
     return false;
   }
   Node* n = node_at(sample.t_ns);
+  if (params_.vio_factor == VioFactorModel::kAbsolute) {
+    const geometry::RigidTransform X_OV = rebased_vio(sample, *n);
+    add_vio_absolute(X_OV, n);
+    vio_samples_[sample.t_ns] = {X_OV, n};
+    return true;
+  }
   auto next = vio_samples_.lower_bound(sample.t_ns);
   if (next != vio_samples_.begin()) {
     const auto& [t_prev, prev] = *std::prev(next);
@@ -330,6 +374,7 @@ SolveReport LocalSmoother::update_with(const ceres::Solver::Options& options) {
 }
 
 void LocalSmoother::finish_update(SolveReport& report) {
+  solved_until_ns_ = nodes_.back()->t_ns;
   // Re-integrate where the bias moved beyond what the first-order correction is trusted for.
   for (const auto& node : nodes_) {
     if (!node->next) continue;
@@ -379,7 +424,7 @@ void LocalSmoother::marginalize_front(std::size_t count) {
   }
   std::vector<MeasurementFactor> kept;
   for (const MeasurementFactor& m : measurement_factors_) {
-    if (is_removed(m.a) || is_removed(m.b)) {
+    if (is_removed(m.a) || (m.b != nullptr && is_removed(m.b))) {
       factors.push_back(m.id);
     } else {
       kept.push_back(m);
@@ -387,7 +432,7 @@ void LocalSmoother::marginalize_front(std::size_t count) {
   }
   std::unique_ptr<LinearPrior> prior = marginalize(*problem_, factors, removed_blocks);
   for (const MeasurementFactor& m : measurement_factors_) {
-    if (is_removed(m.a) || is_removed(m.b)) problem_->RemoveResidualBlock(m.id);
+    if (is_removed(m.a) || (m.b != nullptr && is_removed(m.b))) problem_->RemoveResidualBlock(m.id);
   }
   measurement_factors_ = std::move(kept);
   if (prior_id_ != nullptr) problem_->RemoveResidualBlock(prior_id_);

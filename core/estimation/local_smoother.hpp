@@ -17,6 +17,14 @@
 // older than the window. latest() is the newest node propagated with every IMU sample since: the 200 Hz
 // output between optimizations.
 //
+// VIO (VioFactorModel): by default each sample is an absolute measurement of X_OI X_IV in O (position and
+// yaw, the sample's white noise); a sample that lands beyond the jump gate from the state predicted at its
+// stamp is a jump of the VIO frame, and the first sample after a gap of more than 0.2 s resumes it: in
+// both the frame is rebased (X_rebase, a translation and, past the yaw gate, a yaw about the sample) so the
+// sample meets the prediction, and every later sample is taken through the same rebase. The check needs
+// a solve within the last 0.2 s (after a backlog the nodes are dead reckoned). The paper's between factors
+// (kBetween) link consecutive samples instead.
+//
 // Measurements: a sample newer than the latest IMU stamp waits until the IMU covers it; one older than the
 // oldest node in the window is rejected (counted by reason, RejectReason), as are duplicates, prism samples
 // before a global rotation is known and out-of-order IMU samples. Everything is deterministic for a given
@@ -103,6 +111,9 @@ class LocalSmoother {
   std::vector<NavState> window() const;
 
   const std::array<std::int64_t, kNumRejectReasons>& rejected() const { return rejected_; }
+  /// Absolute VIO model: jumps of the VIO frame taken out so far, and the rebase they add up to.
+  int vio_rebases() const { return vio_rebases_; }
+  const geometry::RigidTransform& X_rebase() const { return X_rebase_; }
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
   ceres::Problem& problem() { return *problem_; }
   const LocalSmootherParams& params() const { return params_; }
@@ -130,6 +141,9 @@ class LocalSmoother {
   bool accept_or_wait(TimeNs t, int kind, const VioSample* vio, const PrismSample* prism,
                       const Eigen::Matrix3d& R_BO);
   bool process_vio(const VioSample& sample);
+  /// Absolute model: the sample through the rebase, after the jump check against n's predicted state.
+  geometry::RigidTransform rebased_vio(const VioSample& sample, const Node& n);
+  void add_vio_absolute(const geometry::RigidTransform& X_OV, Node* n);
   bool process_prism(const PrismSample& sample, const Eigen::Matrix3d& R_BO);
   void process_pending();
   void marginalize_old();
@@ -159,8 +173,9 @@ class LocalSmoother {
   struct MeasurementFactor {
     ceres::ResidualBlockId id;
     const Node* a;
-    const Node* b;
-    const ceres::CostFunction* cost;  // 6 residuals (VIO) or 3 (prism), on the poses of a and b
+    const Node* b;                    // nullptr for a factor on a's pose alone
+    const ceres::CostFunction* cost;  // on the poses of a and b: 6 residuals (VIO between) or 3 (prism);
+                                      // on a's alone: 4 (VIO absolute)
     const ceres::LossFunction* loss;
   };
   std::vector<MeasurementFactor> measurement_factors_;
@@ -169,6 +184,10 @@ class LocalSmoother {
   ceres::ResidualBlockId prior_id_ = nullptr;
   const LinearPrior* prior_factor_ = nullptr;
   std::array<std::int64_t, kNumRejectReasons> rejected_{};
+  geometry::RigidTransform X_rebase_;  // the rebased VIO frame from the reported one (absolute model)
+  int vio_rebases_ = 0;
+  TimeNs solved_until_ns_ = 0;  // the newest node at the last update
+  TimeNs newest_vio_ns_ = 0;    // the newest VIO sample accepted
   // The dedicated solve's normal equations and work vectors, kept between updates.
   using NodeVector = BlockCholesky::Vector;
   BlockCholesky normal_;

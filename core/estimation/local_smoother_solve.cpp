@@ -47,8 +47,10 @@ void LocalSmoother::analyze_window() {
   std::vector<char> separator(n, 0);
   for (int k = 0; k + 1 < n; ++k) pairs.emplace_back(k, k + 1);
   for (const MeasurementFactor& m : measurement_factors_) {
+    separator[m.a->index] = 1;
+    if (m.b == nullptr) continue;
     pairs.emplace_back(m.a->index, m.b->index);
-    separator[m.a->index] = separator[m.b->index] = 1;
+    separator[m.b->index] = 1;
   }
   prior_layout_.clear();
   if (prior_factor_ != nullptr) {
@@ -168,8 +170,29 @@ double LocalSmoother::evaluate(bool with_jacobians, double* gradient_max_norm) {
     gradient_[ia].template head<6>() += g.template head<6>();
     gradient_[ib].template head<6>() += g.template tail<6>();
   };
+  // VIO absolute factors on one pose.
+  auto unary = [&]<int Rows>(const MeasurementFactor& m, std::integral_constant<int, Rows>) {
+    const int ia = m.a->index;
+    const double* params[1] = {m.a->pose};
+    Eigen::Matrix<double, Rows, 1> r;
+    Eigen::Matrix<double, Rows, 7, Eigen::RowMajor> Ja;
+    double* jac[1] = {Ja.data()};
+    m.cost->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
+    const double sq = r.squaredNorm();
+    double rho[3];
+    m.loss->Evaluate(sq, rho);
+    cost += 0.5 * rho[0];
+    if (!with_jacobians) return;
+    Eigen::Matrix<double, Rows, 6> J = to_tangent<Rows>(Ja.data(), plus_jacobians_[ia]);
+    correct_for_loss<Rows, 6>(rho, sq, r, J);
+    normal_.diagonal(ia).template topLeftCorner<6, 6>() += J.transpose() * J;
+    gradient_[ia].template head<6>() += J.transpose() * r;
+  };
   for (const MeasurementFactor& m : measurement_factors_) {
-    if (m.cost->num_residuals() == 6) {
+    if (m.b == nullptr) {
+      assert(m.cost->num_residuals() == 4);
+      unary(m, std::integral_constant<int, 4>{});
+    } else if (m.cost->num_residuals() == 6) {
       measurement(m, std::integral_constant<int, 6>{});
     } else {
       assert(m.cost->num_residuals() == 3);

@@ -84,8 +84,10 @@ runtime::LockstepOptions lockstep_options(const MissionExperimentOptions& o, con
   l.estimator = o.estimator;
   l.max_sim_time = 3600.0;
   if (o.config == "paper") {
-    // The paper's method: one node per IMU sample, a guessed initial yaw, no uncertainty gate.
+    // The paper's method: one node per IMU sample, VIO between factors, a guessed initial yaw, no
+    // uncertainty gate.
     l.estimator.local.mode = estimation::LocalGraphMode::kPaper;
+    l.estimator.local.vio_factor = estimation::VioFactorModel::kBetween;
     l.estimator.closed_form_global_init = false;
     l.params.sequencer.gate_uncertainty = false;
     l.params.contact_leveling.enabled = false;

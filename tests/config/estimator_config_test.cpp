@@ -17,6 +17,11 @@ TEST(EstimatorConfig, DeployedFileEqualsTheDocumentedDefaults) {
   EXPECT_EQ(p.local.max_iterations, d.local.max_iterations);
   EXPECT_DOUBLE_EQ(p.local.vio_sigma_rotation, d.local.vio_sigma_rotation);
   EXPECT_DOUBLE_EQ(p.local.prism_sigma, d.local.prism_sigma);
+  EXPECT_EQ(p.local.vio_factor, d.local.vio_factor);
+  EXPECT_DOUBLE_EQ(p.local.vio_white_translation, d.local.vio_white_translation);
+  EXPECT_DOUBLE_EQ(p.local.vio_white_yaw, d.local.vio_white_yaw);
+  EXPECT_DOUBLE_EQ(p.local.vio_jump_gate_translation, d.local.vio_jump_gate_translation);
+  EXPECT_DOUBLE_EQ(p.local.vio_jump_gate_yaw, d.local.vio_jump_gate_yaw);
   EXPECT_DOUBLE_EQ(p.imu.gyro_noise_density, d.imu.gyro_noise_density);
   EXPECT_DOUBLE_EQ(p.imu.accel_bias_random_walk, d.imu.accel_bias_random_walk);
   EXPECT_EQ(p.global.prism_per_node, d.global.prism_per_node);
@@ -50,6 +55,15 @@ TEST(EstimatorConfig, ErrorsNameTheFileAndField) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "imu.gyro_noise_density");
   }
+  try {
+    estimator_params_from_json(nlohmann::json::parse(R"({"local": {"vio_factor": "relative"}})"), "est.json");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "local.vio_factor");
+  }
+  EXPECT_EQ(estimator_params_from_json(nlohmann::json::parse(R"({"local": {"vio_factor": "between"}})"), "x.json")
+                .local.vio_factor,
+            estimation::VioFactorModel::kBetween);
   EXPECT_THROW(estimator_params_from_json(nlohmann::json::parse(R"({"global": {"window_s": "long"}})"), "est.json"),
                ConfigError);
 }

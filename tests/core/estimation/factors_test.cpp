@@ -118,6 +118,50 @@ TEST(VioBetweenFactor, AnalyticJacobiansMatchNumericalAndVanishAtTruth) {
   }
 }
 
+TEST(VioAbsoluteFactor, AnalyticJacobiansMatchNumericalAndVanishAtTruth) {
+  plumbline::testing::Sampler s(9);
+  for (int trial = 0; trial < 20; ++trial) {
+    const RigidTransform X_IV = random_pose(s, 0.2);
+    const RigidTransform X_OI = random_pose(s);
+    VioAbsoluteFactor truth(X_OI * X_IV, X_IV, 1e-3, 1e-3);
+    const auto b = pose_block(X_OI);
+    const double* params[] = {b.data()};
+    Eigen::Vector4d r;
+    truth.Evaluate(params, r.data(), nullptr);
+    EXPECT_LT(r.norm(), 1e-9);
+    const RigidTransform noisy = X_OI * X_IV * RigidTransform(geometry::exp_so3(s.vector3(0.05)), s.vector3(0.05));
+    VioAbsoluteFactor f(noisy, X_IV, 2e-3, 1e-3);
+    EXPECT_LT(testing::max_jacobian_error(f, {b}, 1e-7), kTol * 10) << trial;
+  }
+}
+
+TEST(VioAbsoluteFactor, SeesYawAndPositionButNotTilt) {
+  const RigidTransform X_IV(geometry::rotation_z(0.3), Vector3d(0.05, 0.0, -0.02));
+  const RigidTransform X_OI(geometry::exp_so3(Vector3d(0.1, -0.05, 0.7)), Vector3d(1.0, 2.0, 1.5));
+  const RigidTransform X_OV = X_OI * X_IV;
+  auto residual = [&](const RigidTransform& X_OI_estimate) {
+    VioAbsoluteFactor f(X_OV, X_IV, 1e-3, 1e-3);
+    const auto b = pose_block(X_OI_estimate);
+    const double* params[] = {b.data()};
+    Eigen::Vector4d r;
+    f.Evaluate(params, r.data(), nullptr);
+    return r;
+  };
+  // A tilt about the point V (rotating I about V's origin in O) leaves every residual at zero.
+  const Matrix3d tilt = geometry::exp_so3(Vector3d(4e-3, -3e-3, 0.0));
+  const Vector3d p_OV = X_OV.translation();
+  const RigidTransform tilted(tilt * X_OI.rotation(), tilt * (X_OI.translation() - p_OV) + p_OV);
+  EXPECT_LT(residual(tilted).norm(), 1e-9);
+  // A yaw of 1 mrad about O's vertical is one sigma on the first residual.
+  const Matrix3d yaw = geometry::rotation_z(1e-3);
+  const RigidTransform yawed(yaw * X_OI.rotation(), yaw * (X_OI.translation() - p_OV) + p_OV);
+  EXPECT_NEAR(std::abs(residual(yawed)[0]), 1.0, 1e-3);
+  EXPECT_LT(residual(yawed).tail<3>().norm(), 1e-9);
+  // 1 mm of position is one sigma per axis.
+  const RigidTransform moved(X_OI.rotation(), X_OI.translation() + Vector3d(1e-3, 0.0, 0.0));
+  EXPECT_NEAR(residual(moved)[1], 1.0, 1e-9);
+}
+
 TEST(PrismDisplacementFactor, AnalyticJacobiansMatchNumericalAndVanishAtTruth) {
   plumbline::testing::Sampler s(6);
   const Vector3d p_IP(0.0, 0.15, -0.12);

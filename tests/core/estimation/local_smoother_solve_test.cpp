@@ -48,13 +48,15 @@ struct Outcome {
   double first_window_bias = 0.0;
 };
 
-Outcome run_both(LocalGraphMode mode, int max_iterations, double duration_s) {
+Outcome run_both(LocalGraphMode mode, int max_iterations, double duration_s,
+                 VioFactorModel vio_factor = LocalSmootherParams{}.vio_factor) {
   StreamParams streams;
   streams.duration_s = duration_s;
   streams.prism_outlier_times = {1.4, 2.3};
   const SyntheticFlight flight({}, {}, streams);
   LocalSmootherParams params;
   params.mode = mode;
+  params.vio_factor = vio_factor;
   params.max_iterations = max_iterations;
   params.solver = LocalSolver::kCeres;
   LocalSmoother ceres_smoother(ImuNoiseParams{}, params, flight.extrinsics());
@@ -146,8 +148,15 @@ TEST(LocalSmootherSolve, KeyframeModeEqualsCeres) {
   expect_equal(run_both(LocalGraphMode::kKeyframe, LocalSmootherParams{}.max_iterations, 3.0), "keyframe");
 }
 
+TEST(LocalSmootherSolve, KeyframeModeWithVioBetweenFactorsEqualsCeres) {
+  expect_equal(run_both(LocalGraphMode::kKeyframe, LocalSmootherParams{}.max_iterations, 3.0, VioFactorModel::kBetween),
+               "keyframe, VIO between factors");
+}
+
 TEST(LocalSmootherSolve, PaperModeEqualsCeres) {
-  expect_equal(run_both(LocalGraphMode::kPaper, LocalSmootherParams{}.max_iterations, 3.0), "paper");
+  // As the paper configuration runs it: one node per IMU sample, VIO between factors.
+  expect_equal(run_both(LocalGraphMode::kPaper, LocalSmootherParams{}.max_iterations, 3.0, VioFactorModel::kBetween),
+               "paper");
 }
 
 TEST(LocalSmootherSolve, RunToConvergenceEqualsCeres) {
