@@ -19,8 +19,11 @@ bin=build/bin/plumbline
 out=docs/results
 mkdir -p "$out"
 # EXPERIMENTS="dropout yaw-init" reruns only those; the table is rebuilt from every JSON in docs/results.
-experiments=${EXPERIMENTS:-"ee-convergence absolute relative dropout yaw-init"}
-for config in default paper; do
+# An empty EXPERIMENTS="" only rebuilds the table.
+experiments=${EXPERIMENTS-"ee-convergence absolute relative dropout yaw-init"}
+# CONFIGS=default reruns one configuration (the other's JSON is kept).
+configs=${CONFIGS:-"default paper"}
+for config in $configs; do
   for e in $experiments; do
     case $e in
       ee-convergence) "$bin" experiment "$e" --config "$config" --seeds "$seeds" --trials "$trials" --out "$out/e2-$config.json" --plots "$out" ;;
