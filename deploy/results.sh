@@ -85,7 +85,17 @@ lines += ["", "Figures: "]
 for f in ("E2-ee-convergence", "E3-absolute", "E4-relative", "E5-dropout", "E6-yaw-init"):
     for c in ("paper", "default"):
         lines.append(f"- [{f} {c}](results/{f}-{c}.svg)")
-lines += ["", "E1 (design validation) has its own command, `plumbline experiment ablation`; see docs/mock-robot.md."]
+lines += ["", "Where the paper configuration is not within a factor of two of the paper:", "",
+          "- E5 yaw drift with the VIO lost: the paper reports 1.2 deg/s; the simulation drifts about 0.01 deg/s. "
+          "With the VIO lost the yaw is the gyroscope's integral, and its error rate is the bias error left after the "
+          "VIO-aided estimate: the ADIS16448's whole turn-on bias (1800 deg/h, Table 1) is 0.5 deg/s, so no bias of "
+          "that IMU, estimated or not, turns 1.2 deg/s. The paper's figure must include an effect the paper does not "
+          "describe; the mock robot keeps the datasheet's gyroscope.",
+          "- E5 largest step after the prism returns: the paper reports no jump. The figure here is the largest change "
+          "of the estimate's error from one 200 Hz cycle to the next in the 2 s after the prism returns, so it also "
+          "holds the estimate's own jitter at each VIO update, which the VIO between factors of the paper "
+          "configuration follow and the default configuration's absolute VIO factors average (docs/estimator.md).",
+          "", "E1 (design validation) has its own command, `plumbline experiment ablation`; see docs/mock-robot.md."]
 open("docs/results.md", "w").write("\n".join(lines) + "\n")
 print("wrote docs/results.md")
 PY

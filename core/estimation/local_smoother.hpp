@@ -3,9 +3,10 @@
 // displacements, on Ceres, with no clock of its own (every input carries its stamp).
 //
 // Graph: nodes x_k = [R_OI, p_OI, v_OI_O, b_a, b_g] (paper Eq. 1); between consecutive nodes an IMU factor
-// (Forster Eq. 45) and a bias random-walk factor; VIO between factors linking the nodes of consecutive VIO
-// samples; prism displacement factors linking the nodes of consecutive prism samples (rotated into O
-// with the latest global R_BO); a linear prior carrying what left the window (marginalization.hpp).
+// (Forster Eq. 45) and a bias random-walk factor; a VIO absolute factor on the node of each VIO sample (in
+// the paper's configuration VIO between factors linking the nodes of consecutive VIO samples instead);
+// prism displacement factors linking the nodes of consecutive prism samples (rotated into O with the
+// latest global R_BO); a linear prior carrying what left the window (marginalization.hpp).
 // Node layout (LocalGraphMode): paper mode puts a node at every IMU stamp and attaches a measurement to the
 // nearest one (the paper's "two states closest in time"); keyframe mode puts nodes exactly at measurement
 // stamps (splitting the IMU interval a late measurement falls into) and at least one per optimization
