@@ -20,6 +20,9 @@
 // random walk as GTSAM's PreintegratedCombinedMeasurements): the bias block grows as the random walk over
 // the interval and couples into the increments through the bias Jacobians' increments. The white-noise
 // densities are continuous [unit/sqrt(Hz)]; a sample of length dt has discrete variance sigma^2 / dt.
+// Internally the rotation error is held on the left (dR_true = Exp(dR dphi) dR, the same covariance in
+// the coordinates T = diag(dR, I, I, I, I)), where F's rotation block is the identity and its couplings
+// are cross products; covariance() maps it back (Sigma = T^-1 Sigma_left T^-T), equal to rounding.
 //
 // Invariants (tests/core/estimation/imu_preintegration_test.cpp): noise-free increments of constant yaw
 // rate, constant acceleration and a constant-twist circle match closed form; bias Jacobians match
@@ -58,8 +61,10 @@ Eigen::Matrix3d double_integral_so3(const Eigen::Vector3d& phi);
 
 class ImuPreintegration {
  public:
-  ImuPreintegration() = default;
-  ImuPreintegration(const ImuNoiseParams& noise, const ImuBias& bias_bar) : noise_(noise), bias_bar_(bias_bar) {}
+  ImuPreintegration() { reset_state(); }
+  ImuPreintegration(const ImuNoiseParams& noise, const ImuBias& bias_bar) : noise_(noise), bias_bar_(bias_bar) {
+    reset_state();
+  }
 
   /// Adds one piecewise-constant sample held for dt [s] > 0 (specific force [m/s^2], rate [rad/s], in I).
   void integrate(const Eigen::Vector3d& accel_I, const Eigen::Vector3d& gyro_I, double dt);
@@ -76,7 +81,8 @@ class ImuPreintegration {
   const Eigen::Vector3d& delta_v() const { return dv_; }
   const Eigen::Vector3d& delta_p() const { return dp_; }
   const ImuBias& bias_bar() const { return bias_bar_; }
-  const Matrix15& covariance() const { return cov_; }
+  /// The 15 x 15 covariance of [dphi, dv, dp, dba, dbg] (rotation error on the right), exactly symmetric.
+  Matrix15 covariance() const;
   const ImuNoiseParams& noise() const { return noise_; }
   bool empty() const { return samples_.empty(); }
   int num_samples() const { return static_cast<int>(samples_.size()); }
@@ -112,7 +118,15 @@ class ImuPreintegration {
   Eigen::Matrix3d dv_dbg_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dp_dba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dp_dbg_ = Eigen::Matrix3d::Zero();
-  Matrix15 cov_ = Matrix15::Zero();
+  Eigen::Matrix3d dR_dbg_left_ = Eigen::Matrix3d::Zero();  // dR dR_dbg: the rotation Jacobian on the left
+  // The covariance with the rotation error on the left, by 3 x 3 blocks (0 rotation, 1 velocity, 2
+  // position): S_ the increments' blocks (kept symmetric, both triangles), X_ their cross covariance with
+  // [accelerometer, gyroscope] bias; the bias blocks are var_ba_ I and var_bg_ I and uncorrelated exactly.
+  Eigen::Matrix3d S_[3][3];
+  Eigen::Matrix3d X_[3][2];
+  double var_ba_ = 0.0;
+  double var_bg_ = 0.0;
+  void reset_state();  // the empty interval: identity increments, zero Jacobians and covariance
 };
 
 }  // namespace plumbline::estimation
