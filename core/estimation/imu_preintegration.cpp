@@ -157,18 +157,13 @@ void ImuPreintegration::reset_state() {
   dR_.setIdentity();
   dv_.setZero();
   dp_.setZero();
-  dR_dbg_.setZero();
   dv_dba_.setZero();
   dv_dbg_.setZero();
   dp_dba_.setZero();
   dp_dbg_.setZero();
   dR_dbg_left_.setZero();
-  for (auto& row : S_) {
-    for (Matrix3d& m : row) m.setZero();
-  }
-  for (auto& row : X_) {
-    for (Matrix3d& m : row) m.setZero();
-  }
+  S_.setZero();
+  X_.setZero();
   var_ba_ = 0.0;
   var_bg_ = 0.0;
 }
@@ -214,79 +209,120 @@ void ImuPreintegration::propagate(const Sample& smp) {
   // (the right-error form's Exp^T, -dR hat(Jl a) dt and -dR hat(N a) dt^2 conjugated by dR; its -Jr dt
   // rotated by the new dR is D), and the noise input G Q G^T is var_g D D^T on the rotation block,
   // var_a [D; K] [D; K]^T on velocity-position, var_int I on position and the random walks on the bias
-  // blocks. With Sxx = S, Sxb = X, Sbb = diag(var_ba I, var_bg I) and F = [Fxx Fxb; 0 I]:
-  //   X' = Z + Fxb Sbb,  Z = Fxx X
-  //   S' = Fxx S Fxx^T + Z Fxb^T + (Z Fxb^T)^T + Fxb Sbb Fxb^T + Q
-  // (tests: equal to the dense right-error formula to 1e-12).
-  Matrix3d Z[3][2];
-  for (int q = 0; q < 2; ++q) {
-    Z[0][q] = X_[0][q];
-    Z[1][q] = X_[1][q];
-    add_hat_times(c, X_[0][q], Z[1][q]);
-    Z[2][q] = X_[2][q] + dt * X_[1][q];
-    add_hat_times(e, X_[0][q], Z[2][q]);
-  }
-  // T = Fxx S (block rows 1 and 2 change), then N = T Fxx^T on and above the diagonal.
-  Matrix3d T1[3];
-  Matrix3d T2[3];
-  for (int j = 0; j < 3; ++j) {
-    T1[j] = S_[1][j];
-    add_hat_times(c, S_[0][j], T1[j]);
-    T2[j] = S_[2][j] + dt * S_[1][j];
-    add_hat_times(e, S_[0][j], T2[j]);
-  }
-  const Matrix3d* T[3] = {S_[0], T1, T2};
-  Matrix3d N[3][3];
-  N[0][0] = T[0][0];
-  for (int i = 0; i < 2; ++i) {
-    N[i][1] = T[i][1];
-    add_times_hat_t(T[i][0], c, N[i][1]);
-  }
-  for (int i = 0; i < 3; ++i) {
-    N[i][2] = T[i][2] + dt * T[i][1];
-    add_times_hat_t(T[i][0], e, N[i][2]);
-  }
-  // W = Z Fxb^T: block columns [Z_g D^T, Z_a D^T, Z_a K^T]; S' gains W + W^T.
-  Matrix3d W[3][3];
-  for (int i = 0; i < 3; ++i) {
-    mul_t(Z[i][1], D, W[i][0]);
-    mul_t(Z[i][0], D, W[i][1]);
-    mul_t(Z[i][0], K, W[i][2]);
-  }
-  // Noise input: gyro, accel white noise (discrete variance sigma^2/dt), then the bias random walks.
+  // blocks. With Sxx = S, Sxb = X, Sbb = diag(var_ba I, var_bg I), F = [I + L, Fxb; 0, I] and
+  // Qb = diag((var_ba + var_a) I, (var_bg + var_g) I) (the white noises enter through Fxb's columns too):
+  //   X' = Z + Fxb Sbb,  Z = (I + L) X,
+  //   S' = S + V + V^T + L V^T + W + W^T + var_int I_p,  V = L S,  W = M Fxb^T,  M = Z + Fxb Qb / 2
+  // ((I + L) S (I + L)^T = S + V + V^T + L S L^T, and Z Fxb^T + Fxb Z^T + Fxb (Sbb + Qb) Fxb^T =
+  // W + W^T). S being symmetric, V^T = S L^T and W are combinations of the columns of S and M: whole
+  // 10-row columns (tests: equal to the dense right-error formula to 1e-12).
   const double var_g = noise_.gyro_noise_density * noise_.gyro_noise_density / dt;
   const double var_a = noise_.accel_noise_density * noise_.accel_noise_density / dt;
   const double var_int = noise_.integration_noise_density * noise_.integration_noise_density * dt;
-  Matrix3d DDt;
-  Matrix3d DKt;
-  Matrix3d KKt;
-  mul_t(D, D, DDt);
-  mul_t(D, K, DKt);
-  mul_t(K, K, KKt);
-  const double q_rot = var_bg_ + var_g;  // Fxb Sbb Fxb^T and Q together
-  const double q_acc = var_ba_ + var_a;
-  N[0][0] += q_rot * DDt;
-  N[1][1] += q_acc * DDt;
-  N[1][2] += q_acc * DKt;
-  N[2][2] += q_acc * KKt;
-  N[2][2].diagonal().array() += var_int;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i; j < 3; ++j) N[i][j] += W[i][j] + W[j][i].transpose();
+  const double h_rot = 0.5 * (var_bg_ + var_g);
+  const double h_acc = 0.5 * (var_ba_ + var_a);
+  // Column-major storage, 10 rows a column (the last one padding): column j of S is S + 10 j.
+  const double* S = S_.data();
+  double* X = X_.data();
+  const double* d = D.data();  // D(r, k) = d[r + 3 k]
+  const double* kk = K.data();
+  // Z = (I + L) X column by column (in registers), M = Z + Fxb Qb / 2 and X' = Z + Fxb Sbb from it.
+  alignas(16) double M[60];
+  for (int q = 0; q < 6; ++q) {
+    double* x = X + 10 * q;
+    double* m = M + 10 * q;
+    double z[9];
+    z[0] = x[0];
+    z[1] = x[1];
+    z[2] = x[2];
+    z[3] = x[3] + (c[1] * x[2] - c[2] * x[1]);
+    z[4] = x[4] + (c[2] * x[0] - c[0] * x[2]);
+    z[5] = x[5] + (c[0] * x[1] - c[1] * x[0]);
+    z[6] = x[6] + dt * x[3] + (e[1] * x[2] - e[2] * x[1]);
+    z[7] = x[7] + dt * x[4] + (e[2] * x[0] - e[0] * x[2]);
+    z[8] = x[8] + dt * x[5] + (e[0] * x[1] - e[1] * x[0]);
+    if (q < 3) {  // accelerometer bias: Fxb's column block is [0; D; K]
+      for (int r = 0; r < 3; ++r) {
+        m[r] = z[r];
+        x[r] = z[r];
+        m[3 + r] = z[3 + r] + h_acc * d[r + 3 * q];
+        x[3 + r] = z[3 + r] + var_ba_ * d[r + 3 * q];
+        m[6 + r] = z[6 + r] + h_acc * kk[r + 3 * q];
+        x[6 + r] = z[6 + r] + var_ba_ * kk[r + 3 * q];
+      }
+    } else {  // gyroscope bias: [D; 0; 0]
+      for (int r = 0; r < 3; ++r) {
+        m[r] = z[r] + h_rot * d[r + 3 * (q - 3)];
+        x[r] = z[r] + var_bg_ * d[r + 3 * (q - 3)];
+      }
+      for (int r = 3; r < 9; ++r) {
+        m[r] = z[r];
+        x[r] = z[r];
+      }
+    }
+    m[9] = 0.0;
   }
-  for (int i = 0; i < 3; ++i) {
-    N[i][i] = (0.5 * (N[i][i] + N[i][i].transpose())).eval();  // exactly symmetric
-    S_[i][i] = N[i][i];
-    for (int j = i + 1; j < 3; ++j) {
-      S_[i][j] = N[i][j];
-      S_[j][i] = N[i][j].transpose();
+  // U = V^T + W by whole columns: V^T's column 3 + m is sum_k hat(c)_mk S_k (6 + m: dt S_{3+m} +
+  // sum_k hat(e)_mk S_k), its first three columns zero; W's columns are [M_g D^T, M_a D^T, M_a K^T].
+  alignas(16) double U[90];
+  alignas(16) double Vt[60];  // V^T's columns 3..8
+  const double* S0 = S;
+  const double* S1 = S + 10;
+  const double* S2 = S + 20;
+  const double* Ma0 = M;
+  const double* Ma1 = M + 10;
+  const double* Ma2 = M + 20;
+  const double* Mg0 = M + 30;
+  const double* Mg1 = M + 40;
+  const double* Mg2 = M + 50;
+  for (int r = 0; r < 10; ++r) {
+    Vt[r] = c[1] * S2[r] - c[2] * S1[r];
+    Vt[10 + r] = c[2] * S0[r] - c[0] * S2[r];
+    Vt[20 + r] = c[0] * S1[r] - c[1] * S0[r];
+    Vt[30 + r] = dt * S[30 + r] + (e[1] * S2[r] - e[2] * S1[r]);
+    Vt[40 + r] = dt * S[40 + r] + (e[2] * S0[r] - e[0] * S2[r]);
+    Vt[50 + r] = dt * S[50 + r] + (e[0] * S1[r] - e[1] * S0[r]);
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double dj0 = d[j];
+    const double dj1 = d[j + 3];
+    const double dj2 = d[j + 6];
+    const double kj0 = kk[j];
+    const double kj1 = kk[j + 3];
+    const double kj2 = kk[j + 6];
+    for (int r = 0; r < 10; ++r) {
+      U[10 * j + r] = dj0 * Mg0[r] + dj1 * Mg1[r] + dj2 * Mg2[r];
+      U[10 * (3 + j) + r] = Vt[10 * j + r] + (dj0 * Ma0[r] + dj1 * Ma1[r] + dj2 * Ma2[r]);
+      U[10 * (6 + j) + r] = Vt[10 * (3 + j) + r] + (kj0 * Ma0[r] + kj1 * Ma1[r] + kj2 * Ma2[r]);
     }
   }
-  X_[0][0] = Z[0][0];
-  X_[0][1] = Z[0][1] + var_bg_ * D;
-  X_[1][0] = Z[1][0] + var_ba_ * D;
-  X_[1][1] = Z[1][1];
-  X_[2][0] = Z[2][0] + var_ba_ * K;
-  X_[2][1] = Z[2][1];
+  // L V^T (symmetric) in rows 3..8 of columns 3..8 (L's first block row and V^T's first three columns are
+  // zero): P[j][i] is row 3 + i, column 3 + j.
+  double P[6][6];
+  for (int j = 0; j < 6; ++j) {
+    const double* v = Vt + 10 * j;
+    P[j][0] = c[1] * v[2] - c[2] * v[1];
+    P[j][1] = c[2] * v[0] - c[0] * v[2];
+    P[j][2] = c[0] * v[1] - c[1] * v[0];
+    P[j][3] = dt * v[3] + (e[1] * v[2] - e[2] * v[1]);
+    P[j][4] = dt * v[4] + (e[2] * v[0] - e[0] * v[2]);
+    P[j][5] = dt * v[5] + (e[0] * v[1] - e[1] * v[0]);
+  }
+  // S' = S + (U + U^T) + (P + P^T) / 2 + var_int I_p, element by element the same sums for (i, j) and
+  // (j, i): exactly symmetric as S is.
+  double* Sw = S_.data();
+  for (int j = 0; j < 9; ++j) {
+    for (int i = 0; i < 3; ++i) Sw[i + 10 * j] += U[i + 10 * j] + U[j + 10 * i];
+  }
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 3; i < 9; ++i) Sw[i + 10 * j] += U[i + 10 * j] + U[j + 10 * i];
+  }
+  for (int j = 3; j < 9; ++j) {
+    for (int i = 3; i < 9; ++i) {
+      Sw[i + 10 * j] += (U[i + 10 * j] + U[j + 10 * i]) + 0.5 * (P[j - 3][i - 3] + P[i - 3][j - 3]);
+    }
+  }
+  for (int i = 6; i < 9; ++i) Sw[i + 10 * i] += var_int;
   var_ba_ += noise_.accel_bias_random_walk * noise_.accel_bias_random_walk * dt;
   var_bg_ += noise_.gyro_bias_random_walk * noise_.gyro_bias_random_walk * dt;
 
@@ -310,39 +346,20 @@ void ImuPreintegration::propagate(const Sample& smp) {
   // A product of rotations stays orthonormal to rounding over a window's few hundred samples.
   const Matrix3d dR_old = dR_;
   mul(dR_old, Exp, dR_);
-  tmul(dR_, dR_dbg_left_, dR_dbg_);
   dt_ += dt;
 }
 
 Matrix15 ImuPreintegration::covariance() const {
   // Sigma = T^-1 Sigma_left T^-T with T = diag(dR, I, I, I, I): the rotation rows and columns by dR^T.
   Matrix15 P = Matrix15::Zero();
-  Matrix3d R00;
-  {
-    Matrix3d RtS;
-    tmul(dR_, S_[0][0], RtS);
-    mul(RtS, dR_, R00);
-  }
+  P.topLeftCorner<9, 9>() = S_.topRows<9>();
+  P.block<9, 6>(0, 9) = X_.topRows<9>();
+  const Matrix3d Rt = dR_.transpose();
+  const Matrix3d R00 = Rt * S_.block<3, 3>(0, 0) * dR_;
   P.block<3, 3>(0, 0) = 0.5 * (R00 + R00.transpose());
-  for (int j = 1; j < 3; ++j) {
-    Matrix3d R0j;
-    tmul(dR_, S_[0][j], R0j);
-    P.block<3, 3>(0, 3 * j) = R0j;
-    P.block<3, 3>(3 * j, 0) = R0j.transpose();
-  }
-  for (int i = 1; i < 3; ++i) {
-    for (int j = 1; j < 3; ++j) P.block<3, 3>(3 * i, 3 * j) = S_[i][j];
-  }
-  for (int q = 0; q < 2; ++q) {
-    Matrix3d X0;
-    tmul(dR_, X_[0][q], X0);
-    P.block<3, 3>(0, 9 + 3 * q) = X0;
-    P.block<3, 3>(9 + 3 * q, 0) = X0.transpose();
-    for (int i = 1; i < 3; ++i) {
-      P.block<3, 3>(3 * i, 9 + 3 * q) = X_[i][q];
-      P.block<3, 3>(9 + 3 * q, 3 * i) = X_[i][q].transpose();
-    }
-  }
+  P.block<3, 12>(0, 3) = (Rt * P.block<3, 12>(0, 3)).eval();
+  P.block<12, 3>(3, 0) = P.block<3, 12>(0, 3).transpose();
+  P.block<6, 9>(9, 0) = P.block<9, 6>(0, 9).transpose();
   P.block<3, 3>(9, 9).diagonal().setConstant(var_ba_);
   P.block<3, 3>(12, 12).diagonal().setConstant(var_bg_);
   return P;
@@ -362,7 +379,7 @@ void ImuPreintegration::append(const ImuPreintegration& next) {
 }
 
 Eigen::Matrix3d ImuPreintegration::corrected_delta_R(const ImuBias& bias) const {
-  return dR_ * exp_so3(dR_dbg_ * (bias.gyro - bias_bar_.gyro));
+  return dR_ * exp_so3(dR_dbg() * (bias.gyro - bias_bar_.gyro));
 }
 
 Eigen::Vector3d ImuPreintegration::corrected_delta_v(const ImuBias& bias) const {

@@ -87,7 +87,8 @@ class ImuPreintegration {
   bool empty() const { return samples_.empty(); }
   int num_samples() const { return static_cast<int>(samples_.size()); }
 
-  const Eigen::Matrix3d& dR_dbg() const { return dR_dbg_; }
+  /// dR^T (dR dR_dbg): the Jacobian is held on the left, where its recursion is a sum.
+  Eigen::Matrix3d dR_dbg() const { return dR_.transpose() * dR_dbg_left_; }
   const Eigen::Matrix3d& dv_dba() const { return dv_dba_; }
   const Eigen::Matrix3d& dv_dbg() const { return dv_dbg_; }
   const Eigen::Matrix3d& dp_dba() const { return dp_dba_; }
@@ -113,17 +114,19 @@ class ImuPreintegration {
   Eigen::Matrix3d dR_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d dv_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d dp_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d dR_dbg_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dv_dba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dv_dbg_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dp_dba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dp_dbg_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dR_dbg_left_ = Eigen::Matrix3d::Zero();  // dR dR_dbg: the rotation Jacobian on the left
-  // The covariance with the rotation error on the left, by 3 x 3 blocks (0 rotation, 1 velocity, 2
-  // position): S_ the increments' blocks (kept symmetric, both triangles), X_ their cross covariance with
-  // [accelerometer, gyroscope] bias; the bias blocks are var_ba_ I and var_bg_ I and uncorrelated exactly.
-  Eigen::Matrix3d S_[3][3];
-  Eigen::Matrix3d X_[3][2];
+  // The covariance with the rotation error on the left: S_ the increments' 9 x 9 block (rotation, velocity,
+  // position; both triangles), X_ their cross covariance with [accelerometer, gyroscope] bias; the bias
+  // blocks are var_ba_ I and var_bg_ I and uncorrelated exactly. Both padded to 10 rows (the last one
+  // zero) so their columns are whole 2-wide packets.
+  using Matrix10x9 = Eigen::Matrix<double, 10, 9>;
+  using Matrix10x6 = Eigen::Matrix<double, 10, 6>;
+  Matrix10x9 S_;
+  Matrix10x6 X_;
   double var_ba_ = 0.0;
   double var_bg_ = 0.0;
   void reset_state();  // the empty interval: identity increments, zero Jacobians and covariance
