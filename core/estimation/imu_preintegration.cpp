@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 #include "core/geometry/so3.hpp"
 
@@ -14,6 +15,9 @@ namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+
+// Two doubles as one vector (GCC/Clang vector extension; SSE2 or NEON, or scalar code elsewhere).
+typedef double Pair __attribute__((vector_size(16)));
 
 // Below this angle the four coefficients below are their Taylor series in t^2 through t^8, whose first
 // omitted term is below 3e-18 relative there (no sine, cosine or square root; the closed forms lose
@@ -186,16 +190,37 @@ void ImuPreintegration::propagate(const Sample& smp) {
   // a constant twist is integrated without discretization error. Exp, Jl and N share W and W^2.
   const double t2 = phi.squaredNorm();
   const StepCoefficients k = step_coefficients(t2);
-  const Matrix3d Exp = so3_polynomial(phi, t2, 1.0, k.s, k.a);
-  const Matrix3d H1 = so3_polynomial(phi, t2, -dt, -dt * k.a, -dt * k.b);        // -Jl dt
-  const Matrix3d H2 = so3_polynomial(phi, t2, -0.5 * dt2, -dt2 * k.b, -dt2 * k.c);  // -N dt^2
-  // D = -dR Jl dt and K = -dR N dt^2 map the accelerometer bias error into velocity and position (and
-  // D the gyroscope bias error into the left rotation error, as dR Exp Jr = dR Jl); c = D a and e = K a
-  // are minus this step's velocity and position increments in i.
+  // With RW = dR W and RW2 = dR W^2 = (dR phi) phi^T - t^2 dR (W = hat(phi)), the new rotation and
+  //   D = -dR Jl dt = -dt (dR + a RW + b RW2),  K = -dR N dt^2 = -dt^2 (dR / 2 + b RW + c RW2)
+  // map the accelerometer bias error into velocity and position (and D the gyroscope bias error into the
+  // left rotation error, as dR Exp Jr = dR Jl); c = D a and e = K a are minus this step's velocity and
+  // position increments in i.
+  const Matrix3d RW = times_hat(dR_, phi);
+  const Vector3d Rphi = dR_ * phi;
+  Matrix3d RW2 = Rphi * phi.transpose();
+  RW2 -= t2 * dR_;
   Matrix3d D;
   Matrix3d K;
-  mul(dR_, H1, D);
-  mul(dR_, H2, K);
+  Matrix3d dR_new;
+  {
+    const double d0 = -dt;
+    const double d1 = -dt * k.a;
+    const double d2 = -dt * k.b;
+    const double k0 = -0.5 * dt2;
+    const double k1 = -dt2 * k.b;
+    const double k2 = -dt2 * k.c;
+    const double* r = dR_.data();
+    const double* rw = RW.data();
+    const double* rw2 = RW2.data();
+    double* pd = D.data();
+    double* pk = K.data();
+    double* pr = dR_new.data();
+    for (int i = 0; i < 9; ++i) {
+      pd[i] = d0 * r[i] + (d1 * rw[i] + d2 * rw2[i]);
+      pk[i] = k0 * r[i] + (k1 * rw[i] + k2 * rw2[i]);
+      pr[i] = r[i] + (k.s * rw[i] + k.a * rw2[i]);
+    }
+  }
   const Vector3d c = D * a;
   const Vector3d e = K * a;
 
@@ -283,6 +308,20 @@ void ImuPreintegration::propagate(const Sample& smp) {
     Vt[40 + r] = dt * S[40 + r] + (e[2] * S0[r] - e[0] * S2[r]);
     Vt[50 + r] = dt * S[50 + r] + (e[0] * S1[r] - e[1] * S0[r]);
   }
+  // L V^T (symmetric) lives in rows 3..8 of columns 3..8 (L's first block row and V^T's first three
+  // columns are zero); half of it joins U there, so that S' = S + (U + U^T) + var_int I_p, element by
+  // element the same sum for (i, j) and (j, i): exactly symmetric as S is.
+  const double hdt = 0.5 * dt;
+  const Vector3d hc = 0.5 * c;
+  const Vector3d he = 0.5 * e;
+  auto half_lvt = [&](const double* v, double* h) {  // rows 3..8 of (L V^T) / 2 for the V^T column v
+    h[0] = hc[1] * v[2] - hc[2] * v[1];
+    h[1] = hc[2] * v[0] - hc[0] * v[2];
+    h[2] = hc[0] * v[1] - hc[1] * v[0];
+    h[3] = hdt * v[3] + (he[1] * v[2] - he[2] * v[1]);
+    h[4] = hdt * v[4] + (he[2] * v[0] - he[0] * v[2]);
+    h[5] = hdt * v[5] + (he[0] * v[1] - he[1] * v[0]);
+  };
   for (int j = 0; j < 3; ++j) {
     const double dj0 = d[j];
     const double dj1 = d[j + 3];
@@ -290,37 +329,32 @@ void ImuPreintegration::propagate(const Sample& smp) {
     const double kj0 = kk[j];
     const double kj1 = kk[j + 3];
     const double kj2 = kk[j + 6];
+    double hv[10] = {};
+    double hp[10] = {};
+    half_lvt(Vt + 10 * j, hv + 3);
+    half_lvt(Vt + 10 * (3 + j), hp + 3);
     for (int r = 0; r < 10; ++r) {
       U[10 * j + r] = dj0 * Mg0[r] + dj1 * Mg1[r] + dj2 * Mg2[r];
-      U[10 * (3 + j) + r] = Vt[10 * j + r] + (dj0 * Ma0[r] + dj1 * Ma1[r] + dj2 * Ma2[r]);
-      U[10 * (6 + j) + r] = Vt[10 * (3 + j) + r] + (kj0 * Ma0[r] + kj1 * Ma1[r] + kj2 * Ma2[r]);
+      U[10 * (3 + j) + r] = (Vt[10 * j + r] + hv[r]) + (dj0 * Ma0[r] + dj1 * Ma1[r] + dj2 * Ma2[r]);
+      U[10 * (6 + j) + r] = (Vt[10 * (3 + j) + r] + hp[r]) + (kj0 * Ma0[r] + kj1 * Ma1[r] + kj2 * Ma2[r]);
     }
   }
-  // L V^T (symmetric) in rows 3..8 of columns 3..8 (L's first block row and V^T's first three columns are
-  // zero): P[j][i] is row 3 + i, column 3 + j.
-  double P[6][6];
-  for (int j = 0; j < 6; ++j) {
-    const double* v = Vt + 10 * j;
-    P[j][0] = c[1] * v[2] - c[2] * v[1];
-    P[j][1] = c[2] * v[0] - c[0] * v[2];
-    P[j][2] = c[0] * v[1] - c[1] * v[0];
-    P[j][3] = dt * v[3] + (e[1] * v[2] - e[2] * v[1]);
-    P[j][4] = dt * v[4] + (e[2] * v[0] - e[0] * v[2]);
-    P[j][5] = dt * v[5] + (e[0] * v[1] - e[1] * v[0]);
-  }
-  // S' = S + (U + U^T) + (P + P^T) / 2 + var_int I_p, element by element the same sums for (i, j) and
-  // (j, i): exactly symmetric as S is.
+  // By pairs of rows (U^T's pair gathered from a row of U), stored as whole pairs: S is read back by
+  // pairs in the next step.
   double* Sw = S_.data();
   for (int j = 0; j < 9; ++j) {
-    for (int i = 0; i < 3; ++i) Sw[i + 10 * j] += U[i + 10 * j] + U[j + 10 * i];
-  }
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 3; i < 9; ++i) Sw[i + 10 * j] += U[i + 10 * j] + U[j + 10 * i];
-  }
-  for (int j = 3; j < 9; ++j) {
-    for (int i = 3; i < 9; ++i) {
-      Sw[i + 10 * j] += (U[i + 10 * j] + U[j + 10 * i]) + 0.5 * (P[j - 3][i - 3] + P[i - 3][j - 3]);
+    double* sj = Sw + 10 * j;
+    const double* uj = U + 10 * j;
+    for (int i = 0; i < 8; i += 2) {
+      Pair s;
+      Pair u;
+      std::memcpy(&s, sj + i, sizeof(Pair));
+      std::memcpy(&u, uj + i, sizeof(Pair));
+      const Pair ut = {U[j + 10 * i], U[j + 10 * (i + 1)]};
+      s += u + ut;
+      std::memcpy(sj + i, &s, sizeof(Pair));
     }
+    sj[8] += uj[8] + U[j + 80];
   }
   for (int i = 6; i < 9; ++i) Sw[i + 10 * i] += var_int;
   var_ba_ += noise_.accel_bias_random_walk * noise_.accel_bias_random_walk * dt;
@@ -344,8 +378,7 @@ void ImuPreintegration::propagate(const Sample& smp) {
   dp_ += dv_ * dt - e;
   dv_ -= c;
   // A product of rotations stays orthonormal to rounding over a window's few hundred samples.
-  const Matrix3d dR_old = dR_;
-  mul(dR_old, Exp, dR_);
+  dR_ = dR_new;
   dt_ += dt;
 }
 
