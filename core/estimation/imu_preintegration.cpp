@@ -19,10 +19,11 @@ using Eigen::Vector3d;
 // Two doubles as one vector (GCC/Clang vector extension; SSE2 or NEON, or scalar code elsewhere).
 typedef double Pair __attribute__((vector_size(16)));
 
-// Below this angle the four coefficients below are their Taylor series in t^2 through t^8, whose first
-// omitted term is below 3e-18 relative there (no sine, cosine or square root; the closed forms lose
-// digits to cancellation at small angles, c's as eps / t^2 absolute).
-constexpr double kSeriesAngle2 = 1e-2;  // t^2, t = 0.1 rad
+// Below this angle the four coefficients below are their Taylor series in t^2 through t^10, whose first
+// omitted term is below 1e-18 relative there (no sine, cosine or square root). The closed forms lose
+// digits to cancellation at small angles, c's as eps / t^2 absolute in N (1e-10 at 1e-3 rad; 3e-15 at
+// the threshold).
+constexpr double kSeriesAngle2 = 0.04;  // t^2, t = 0.2 rad
 
 // s = sin t / t, a = (1 - cos t)/t^2, b = (t - sin t)/t^3, c = (t^2/2 - 1 + cos t)/t^4 of t = |phi|:
 //   Exp = I + s W + a W^2,  Jl = I + a W + b W^2,  N = I/2 + b W + c W^2,  W = hat(phi).
@@ -36,10 +37,17 @@ struct StepCoefficients {
 StepCoefficients step_coefficients(double t2) {
   StepCoefficients k;
   if (t2 < kSeriesAngle2) {
-    k.s = 1.0 + t2 * (-1.0 / 6 + t2 * (1.0 / 120 + t2 * (-1.0 / 5040 + t2 * (1.0 / 362880))));
-    k.a = 0.5 + t2 * (-1.0 / 24 + t2 * (1.0 / 720 + t2 * (-1.0 / 40320 + t2 * (1.0 / 3628800))));
-    k.b = 1.0 / 6 + t2 * (-1.0 / 120 + t2 * (1.0 / 5040 + t2 * (-1.0 / 362880 + t2 * (1.0 / 39916800))));
-    k.c = 1.0 / 24 + t2 * (-1.0 / 720 + t2 * (1.0 / 40320 + t2 * (-1.0 / 3628800 + t2 * (1.0 / 479001600))));
+    k.s = 1.0 + t2 * (-1.0 / 6 +
+                      t2 * (1.0 / 120 + t2 * (-1.0 / 5040 + t2 * (1.0 / 362880 + t2 * (-1.0 / 39916800)))));
+    k.a =
+        0.5 + t2 * (-1.0 / 24 +
+                    t2 * (1.0 / 720 + t2 * (-1.0 / 40320 + t2 * (1.0 / 3628800 + t2 * (-1.0 / 479001600)))));
+    k.b = 1.0 / 6 +
+          t2 * (-1.0 / 120 +
+                t2 * (1.0 / 5040 + t2 * (-1.0 / 362880 + t2 * (1.0 / 39916800 + t2 * (-1.0 / 6227020800)))));
+    k.c = 1.0 / 24 +
+          t2 * (-1.0 / 720 + t2 * (1.0 / 40320 + t2 * (-1.0 / 3628800 +
+                                                       t2 * (1.0 / 479001600 + t2 * (-1.0 / 87178291200)))));
   } else {
     const double t = std::sqrt(t2);
     const double sin_t = std::sin(t);
@@ -70,45 +78,6 @@ Matrix3d so3_polynomial(const Vector3d& phi, double t2, double d, double p, doub
   return m;
 }
 
-// 3 x 3 kernels on column-major storage, written out so the compiler unrolls and schedules them (Eigen's
-// fixed 3 x 3 products go through 2-wide packets that do not fit 3 rows and are not inlined here).
-// out = X Y (+ out when Add), with Y transposed when asked.
-template <bool Add, bool TransposeY>
-[[gnu::always_inline]] inline void mm(const Matrix3d& X, const Matrix3d& Y, Matrix3d& out) {
-  const double* x = X.data();
-  const double* y = Y.data();
-  double r[9];
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      double acc = 0.0;
-      for (int k = 0; k < 3; ++k) acc += x[i + 3 * k] * (TransposeY ? y[j + 3 * k] : y[k + 3 * j]);
-      r[i + 3 * j] = acc;
-    }
-  }
-  double* o = out.data();
-  for (int i = 0; i < 9; ++i) o[i] = Add ? o[i] + r[i] : r[i];
-}
-[[gnu::always_inline]] inline void mul(const Matrix3d& X, const Matrix3d& Y, Matrix3d& out) {
-  mm<false, false>(X, Y, out);
-}
-[[gnu::always_inline]] inline void mul_t(const Matrix3d& X, const Matrix3d& Y, Matrix3d& out) {
-  mm<false, true>(X, Y, out);
-}
-[[gnu::always_inline]] inline void mul_add_t(const Matrix3d& X, const Matrix3d& Y, Matrix3d& out) {
-  mm<true, true>(X, Y, out);
-}
-// out = X^T Y.
-[[gnu::always_inline]] inline void tmul(const Matrix3d& X, const Matrix3d& Y, Matrix3d& out) {
-  const double* x = X.data();
-  const double* y = Y.data();
-  double* o = out.data();
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      o[i + 3 * j] = x[3 * i] * y[3 * j] + x[3 * i + 1] * y[3 * j + 1] + x[3 * i + 2] * y[3 * j + 2];
-    }
-  }
-}
-
 // out += hat(c) M, column by column: column j gains c x m_j.
 [[gnu::always_inline]] inline void add_hat_times(const Vector3d& c, const Matrix3d& M, Matrix3d& out) {
   const double* m = M.data();
@@ -119,18 +88,6 @@ template <bool Add, bool TransposeY>
     oj[0] += c[1] * mj[2] - c[2] * mj[1];
     oj[1] += c[2] * mj[0] - c[0] * mj[2];
     oj[2] += c[0] * mj[1] - c[1] * mj[0];
-  }
-}
-
-// out += M hat(c)^T, row by row: row i gains (c x m_i)^T, m_i the i-th row of M.
-[[gnu::always_inline]] inline void add_times_hat_t(const Matrix3d& M, const Vector3d& c, Matrix3d& out) {
-  for (int i = 0; i < 3; ++i) {
-    const double m0 = M(i, 0);
-    const double m1 = M(i, 1);
-    const double m2 = M(i, 2);
-    out(i, 0) += c[1] * m2 - c[2] * m1;
-    out(i, 1) += c[2] * m0 - c[0] * m2;
-    out(i, 2) += c[0] * m1 - c[1] * m0;
   }
 }
 

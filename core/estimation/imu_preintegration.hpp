@@ -62,7 +62,8 @@ Eigen::Matrix3d double_integral_so3(const Eigen::Vector3d& phi);
 class ImuPreintegration {
  public:
   ImuPreintegration() { reset_state(); }
-  ImuPreintegration(const ImuNoiseParams& noise, const ImuBias& bias_bar) : noise_(noise), bias_bar_(bias_bar) {
+  ImuPreintegration(const ImuNoiseParams& noise, const ImuBias& bias_bar)
+      : noise_(noise), bias_bar_(bias_bar) {
     reset_state();
   }
 

@@ -101,8 +101,8 @@ TEST(ImuPreintegration, BiasJacobiansMatchReintegrationToFirstOrder) {
   const ImuBias bias_bar{Vector3d(0.05, -0.02, 0.03), Vector3d(0.004, -0.003, 0.002)};
   ImuPreintegration pre(noise_free(), bias_bar);
   for (int k = 0; k < 100; ++k) {
-    pre.integrate(Vector3d(0.3, -0.1, 9.81) + sampler.vector3(0.5), Vector3d(0.1, 0.2, -0.3) + sampler.vector3(0.2),
-                  kDt);
+    pre.integrate(Vector3d(0.3, -0.1, 9.81) + sampler.vector3(0.5),
+                  Vector3d(0.1, 0.2, -0.3) + sampler.vector3(0.2), kDt);
   }
   for (int trial = 0; trial < 5; ++trial) {
     const Vector3d dba = sampler.vector3(1e-3);
@@ -177,7 +177,9 @@ struct DenseReference {
   }
 };
 
-double relative_difference(const Matrix3d& a, const Matrix3d& b) { return (a - b).norm() / std::max(b.norm(), 1e-300); }
+double relative_difference(const Matrix3d& a, const Matrix3d& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
 
 TEST(ImuPreintegration, StructuredCovarianceEqualsTheDenseFormula) {
   ImuNoiseParams noise;
@@ -187,15 +189,40 @@ TEST(ImuPreintegration, StructuredCovarianceEqualsTheDenseFormula) {
   testing::Sampler sampler(2024);
   ImuPreintegration pre(noise, bias_bar);
   DenseReference ref;
+  // The increments by the header's recursion with so3.cpp's functions, in the same order.
+  Matrix3d dR = Matrix3d::Identity();
+  Vector3d dv = Vector3d::Zero();
+  Vector3d dp = Vector3d::Zero();
   double worst_cov = 0.0;
   double worst_jac = 0.0;
+  double worst_inc = 0.0;
+  int large_steps = 0;
   for (int k = 0; k < 400; ++k) {
     const Vector3d acc = Vector3d(0.0, 0.0, 9.81) + sampler.vector3(2.0);
-    // Every fifth rate is tiny, so the step functions' small-angle series are exercised too.
-    const Vector3d gyr = bias_bar.gyro + (k % 5 == 0 ? sampler.vector3(1e-3) : sampler.vector3(1.5));
-    const double dt = sampler.uniform(0.001, 0.02);
+    // Every fifth rate is tiny (below so3.cpp's series threshold of 1e-4 rad a step), every seventh fast
+    // (steps of 0.1 to 0.4 rad, across the step functions' series threshold of 0.2 rad), the others
+    // ordinary: every branch of the step functions is compared.
+    Vector3d rate = sampler.vector3(1.5);
+    if (k % 5 == 0) rate = sampler.vector3(1e-3);
+    double dt = sampler.uniform(0.001, 0.02);
+    if (k % 7 == 3) {
+      dt = 0.02;
+      rate = sampler.unit_vector() * sampler.uniform(5.0, 20.0);
+      ++large_steps;
+    }
+    const Vector3d gyr = bias_bar.gyro + rate;
     ref.step(noise, bias_bar, pre.delta_R(), acc, gyr, dt);
     pre.integrate(acc, gyr, dt);
+    {
+      const Vector3d a = acc - bias_bar.accel;
+      const Vector3d phi = rate * dt;
+      dp += dv * dt + dR * double_integral_so3(phi) * a * (dt * dt);
+      dv += dR * geometry::left_jacobian_so3(phi) * a * dt;
+      dR = (dR * geometry::exp_so3(phi)).eval();
+      worst_inc =
+          std::max({worst_inc, relative_difference(pre.delta_R(), dR),
+                    (pre.delta_v() - dv).norm() / dv.norm(), (pre.delta_p() - dp).norm() / dp.norm()});
+    }
     // Every entry against the dense one, in correlation units (entries span many orders of magnitude).
     const Matrix15& P = pre.covariance();
     for (int i = 0; i < 15; ++i) {
@@ -204,16 +231,47 @@ TEST(ImuPreintegration, StructuredCovarianceEqualsTheDenseFormula) {
         worst_cov = std::max(worst_cov, std::abs(P(i, j) - ref.P(i, j)) / scale);
       }
     }
-    worst_jac = std::max({worst_jac, relative_difference(pre.dR_dbg(), ref.dR_dbg),
-                          relative_difference(pre.dv_dba(), ref.dv_dba), relative_difference(pre.dv_dbg(), ref.dv_dbg),
-                          relative_difference(pre.dp_dba(), ref.dp_dba), relative_difference(pre.dp_dbg(), ref.dp_dbg)});
+    worst_jac = std::max(
+        {worst_jac, relative_difference(pre.dR_dbg(), ref.dR_dbg),
+         relative_difference(pre.dv_dba(), ref.dv_dba), relative_difference(pre.dv_dbg(), ref.dv_dbg),
+         relative_difference(pre.dp_dba(), ref.dp_dba), relative_difference(pre.dp_dbg(), ref.dp_dbg)});
   }
-  std::printf("structured vs dense over 400 samples: covariance %.2e (correlation units), bias Jacobians %.2e\n",
-              worst_cov, worst_jac);
+  std::printf(
+      "structured vs dense over 400 samples (%d fast): covariance %.2e (correlation units), bias Jacobians "
+      "%.2e, increments %.2e (relative)\n",
+      large_steps, worst_cov, worst_jac, worst_inc);
   EXPECT_LT(worst_cov, 1e-12);
   EXPECT_LT(worst_jac, 1e-12);
+  EXPECT_LT(worst_inc, 1e-12);
   // The covariance is exactly symmetric.
   EXPECT_EQ((symmetry_gap(pre.covariance())), 0.0);
+  // Re-integration with the same bias starts from the empty interval and repeats every step exactly.
+  ImuPreintegration again = pre;
+  again.reintegrate(bias_bar);
+  EXPECT_EQ((again.covariance() - pre.covariance()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((again.dp_dbg() - pre.dp_dbg()).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(ImuPreintegration, DoubleIntegralMatchesQuadratureAcrossItsSeriesThreshold) {
+  // N(phi) = int_0^1 (1 - s) Exp(s phi) ds by Simpson's rule (2000 intervals; its error is ~1e-16 here)
+  // on both sides of the 0.2 rad where the coefficients switch from their Taylor series to the closed
+  // form. A closed form at small angles is off by eps / t^2 (1e-10 at 1e-3 rad).
+  const Vector3d axis = Vector3d(0.3, -0.5, 0.8).normalized();
+  double worst = 0.0;
+  for (const double t : {1e-7, 1e-4, 1e-3, 0.03, 0.1999999, 0.2000001, 0.5, 1.5}) {
+    const Vector3d phi = axis * t;
+    const int m = 2000;
+    const double h = 1.0 / m;
+    Matrix3d q = Matrix3d::Zero();
+    for (int i = 0; i <= m; ++i) {
+      const double w = (i == 0 || i == m) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
+      q += (w * h / 3.0 * (1.0 - i * h)) * geometry::exp_so3(phi * (i * h));
+    }
+    const double err = (double_integral_so3(phi) - q).cwiseAbs().maxCoeff();
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 1e-14) << "t = " << t;
+  }
+  std::printf("double_integral_so3 vs quadrature: worst %.2e absolute\n", worst);
 }
 
 TEST(ImuPreintegration, CovarianceMatchesMonteCarloWithin10Percent) {
