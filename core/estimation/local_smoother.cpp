@@ -24,6 +24,13 @@ constexpr std::size_t kMaxPending = 64;
 // Absolute VIO model: a sample more than this after the previous one (six frames) resumes the VIO after a
 // gap and is rebased onto the prediction; one more than this after the last solve is not checked at all.
 constexpr TimeNs kVioJumpCheckGapNs = 200 * kNsPerMillisecond;
+// Nor in the first second after initialization: the first node's velocity is a guess (0 +- 0.5 m/s), and
+// a prediction from it can miss a moving robot's next sample by more than the gate (a robot landing when
+// the service starts), which is no jump of the VIO frame.
+constexpr TimeNs kVioJumpWarmupNs = kNsPerSecond;
+// A relocalization is rare: within this of a rebase a sample beyond the gate is left to the robust loss,
+// so a prediction gone wrong can never rebase sample after sample (a runaway).
+constexpr TimeNs kMinRebaseIntervalNs = kNsPerSecond;
 
 }  // namespace
 
@@ -186,6 +193,7 @@ void LocalSmoother::initialize(const VioSample& sample) {
   nodes_.push_back(std::move(node));
   vio_samples_[sample.t_ns] = {sample.X_OV, raw};
   newest_vio_ns_ = sample.t_ns;
+  first_vio_ns_ = sample.t_ns;
   if (params_.vio_factor == VioFactorModel::kAbsolute) add_vio_absolute(sample.X_OV, raw);
 }
 
@@ -202,7 +210,10 @@ geometry::RigidTransform LocalSmoother::rebased_vio(const VioSample& sample, con
   // are dead reckoned from unknown biases, so nothing is rebased until the next solve.
   const TimeNs t_prev = newest_vio_ns_;
   newest_vio_ns_ = std::max(newest_vio_ns_, sample.t_ns);
-  if (sample.t_ns <= t_prev || sample.t_ns - solved_until_ns_ > kVioJumpCheckGapNs) return X_OV;
+  if (sample.t_ns <= t_prev || sample.t_ns - solved_until_ns_ > kVioJumpCheckGapNs ||
+      sample.t_ns - first_vio_ns_ < kVioJumpWarmupNs) {
+    return X_OV;
+  }
   const geometry::RigidTransform X_pred = pose_from_block(n.pose) * extrinsics_.X_IV;
   const Eigen::Vector3d dp = X_pred.translation() - X_OV.translation();
   const double dyaw = geometry::log_so3(X_pred.rotation() * X_OV.rotation().transpose()).z();
@@ -212,6 +223,8 @@ geometry::RigidTransform LocalSmoother::rebased_vio(const VioSample& sample, con
   // state (and the pen tip in B) at once.
   const bool resume = sample.t_ns - t_prev > kVioJumpCheckGapNs;
   if (!resume && dp.norm() <= params_.vio_jump_gate_translation && !yaw_jump) return X_OV;
+  if (!resume && last_rebase_ns_ >= 0 && sample.t_ns - last_rebase_ns_ < kMinRebaseIntervalNs) return X_OV;
+  last_rebase_ns_ = sample.t_ns;
   // X_J takes the sample onto the prediction: a yaw about the sample's position, then the shift.
   const Eigen::Matrix3d R_J = yaw_jump ? geometry::rotation_z(dyaw) : Eigen::Matrix3d::Identity();
   const geometry::RigidTransform X_J(R_J, X_pred.translation() - R_J * X_OV.translation());

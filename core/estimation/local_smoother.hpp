@@ -23,7 +23,9 @@
 // stamp is a jump of the VIO frame, and the first sample after a gap of more than 0.2 s resumes it: in
 // both the frame is rebased (X_rebase, a translation and, past the yaw gate, a yaw about the sample) so the
 // sample meets the prediction, and every later sample is taken through the same rebase. The check needs
-// a solve within the last 0.2 s (after a backlog the nodes are dead reckoned). The paper's between factors
+// a solve within the last 0.2 s (after a backlog the nodes are dead reckoned) and waits for the first
+// second after initialization (the first velocity is a guess); a jump within 1 s of a rebase is left to
+// the robust loss (no runaway). The paper's between factors
 // (kBetween) link consecutive samples instead.
 //
 // Measurements: a sample newer than the latest IMU stamp waits until the IMU covers it; one older than the
@@ -189,6 +191,8 @@ class LocalSmoother {
   int vio_rebases_ = 0;
   TimeNs solved_until_ns_ = 0;  // the newest node at the last update
   TimeNs newest_vio_ns_ = 0;    // the newest VIO sample accepted
+  TimeNs first_vio_ns_ = 0;     // the sample that initialized the window
+  TimeNs last_rebase_ns_ = -1;
   // The dedicated solve's normal equations and work vectors, kept between updates.
   using NodeVector = BlockCholesky::Vector;
   BlockCholesky normal_;

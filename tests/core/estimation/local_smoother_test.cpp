@@ -183,6 +183,50 @@ TEST(LocalSmoother, AbsoluteVioAveragesTheWhiteNoiseTheBetweenFactorsFollow) {
   EXPECT_LT(max_step_between(a, 5.0, 30.0), 0.5 * max_step_between(b, 5.0, 30.0));
 }
 
+// Started in flight (a service restarted while the robot lands): the first velocity is a guess, so the
+// first predictions can miss the samples by more than the jump gate; that is no jump of the VIO frame.
+TEST(LocalSmoother, StartedInFlightItTakesNoVioSampleForAJump) {
+  StreamParams streams;
+  streams.duration_s = 20.0;
+  const SyntheticFlight flight({}, {}, streams);
+  const LocalSmootherParams params;
+  LocalSmoother smoother(ImuNoiseParams{}, params, flight.extrinsics());
+  // Start where the synthetic flight is fastest (between 5 and 15 s).
+  auto speed = [&](TimeNs t) {
+    return (flight.truth(t + kNsPerMillisecond).X_BI.translation() - flight.truth(t).X_BI.translation()).norm() / 1e-3;
+  };
+  TimeNs start = 5 * kNsPerSecond;
+  for (TimeNs t = start; t < 15 * kNsPerSecond; t += 10 * kNsPerMillisecond) {
+    if (speed(t) > speed(start)) start = t;
+  }
+  TimeNs next_update = start + params.update_period_ns;
+  double max_error_after_2s = 0.0;
+  double speed_at_start = -1.0;
+  for (const SensorEvent& e : flight.events()) {
+    if (e.arrival_ns < start) continue;
+    while (e.arrival_ns >= next_update) {
+      if (smoother.initialized()) {
+        smoother.update();
+        const NavState x = smoother.latest();
+        if (speed_at_start < 0.0) speed_at_start = speed(x.t_ns);
+        if (next_update > start + 2 * kNsPerSecond) {
+          const double err = (x.X_OI.translation() - (smoother.X_rebase() * flight.X_OI(x.t_ns)).translation()).norm();
+          max_error_after_2s = std::max(max_error_after_2s, err);
+        }
+      }
+      next_update += params.update_period_ns;
+    }
+    if (e.kind == SensorEvent::Kind::kImu) smoother.add_imu(e.imu);
+    if (e.kind == SensorEvent::Kind::kVio) smoother.add_vio(e.vio);
+    if (e.kind == SensorEvent::Kind::kPrism) smoother.add_prism(e.prism, flight.X_BO(e.prism.t_ns).rotation());
+  }
+  std::printf("started in flight at %.2f m/s: %d VIO rebases, error in O after 2 s at most %.2f mm\n", speed_at_start,
+              smoother.vio_rebases(), max_error_after_2s * 1e3);
+  EXPECT_GT(speed_at_start, 0.3);
+  EXPECT_EQ(smoother.vio_rebases(), 0);
+  EXPECT_LT(max_error_after_2s, 5e-3);
+}
+
 // A relocalization jump of the VIO frame (2 cm, at 30 s): one rebase, no step in the state.
 TEST(LocalSmoother, AJumpOfTheVioFrameIsRebasedWithoutAStep) {
   StreamParams streams;
