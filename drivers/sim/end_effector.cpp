@@ -308,6 +308,16 @@ void EndEffector::update_position(const BaseBody& base, double dt) {
   }
 }
 
+std::array<double, 3> EndEffector::measured_wheel_speeds() const {
+  std::array<double, 3> out = omega_;
+  if (!ablation_.wheels || !ablation_.actuation) return out;
+  for (int i = 0; i < 3; ++i) {
+    if (contacts_[i].normal_force <= 0.0) continue;
+    out[i] -= contacts_[i].traction / (wheel_params_.drive_stiffness * wheel_params_.wheel_radius);
+  }
+  return out;
+}
+
 double EndEffector::platform_energy(const BodyState& base) const {
   const Eigen::Matrix3d R_BS = base.R_BI * X_IS_.rotation();
   const Eigen::Vector3d p_BS = base.R_BI * X_IS_.translation() + base.p_BI;

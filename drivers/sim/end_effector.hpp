@@ -70,6 +70,11 @@ class EndEffector {
   const std::array<WheelContact, 3>& wheel_contacts() const { return contacts_; }
   /// Wheel speeds [rad/s]: the servos' speeds (driven) or the free rolling speed (passive).
   const std::array<double, 3>& wheel_speeds() const { return omega_; }
+  /// What each servo's encoder reports [rad/s]: its shaft, loaded by the drive force F against the
+  /// ceiling, turns slower than the servo's speed by its droop F / (c_w r) (the drive row's soft
+  /// constraint). Without slip that is the wheel's rolling speed on the ceiling; out of contact or
+  /// passive, the wheel speed.
+  std::array<double, 3> measured_wheel_speeds() const;
   /// Kinetic plus elastic energy of the platform relative to a fixed base (compliant mode; tests) [J].
   double platform_energy(const BodyState& base) const;
   bool compliant() const { return ablation_.compliance; }

@@ -229,7 +229,7 @@ void MockRobot::sample_sensors() {
   if (wheel_clock_.due(t_)) {
     WheelStateSample w;
     w.t_ns = t_;
-    w.omega = ee_.wheel_speeds();
+    w.omega = ee_.measured_wheel_speeds();
     wheel_line_.push(t_ + wheel_clock_.latency(), w);
   }
   if (pen_clock_.due(t_)) {
