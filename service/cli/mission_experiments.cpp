@@ -91,6 +91,7 @@ runtime::LockstepOptions lockstep_options(const MissionExperimentOptions& o, con
     l.estimator.closed_form_global_init = false;
     l.params.sequencer.gate_uncertainty = false;
     l.params.contact_leveling.enabled = false;
+    l.params.contact_anchor.enabled = false;
   }
   return l;
 }

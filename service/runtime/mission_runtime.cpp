@@ -20,6 +20,7 @@ MissionRuntime::MissionRuntime(RuntimeParams params, std::vector<missions::Targe
       sequencer_(params_.sequencer, std::move(targets)),
       navigation_(params_.navigation, params_.extrinsics),
       leveling_(params_.contact_leveling),
+      anchor_(params_.contact_anchor, params_.navigation.wheels),
       X_ST_rest_(Eigen::Vector3d(0.0, 0.0, params_.h_0)) {
   X_ST_ = X_ST_rest_;
 }
@@ -70,8 +71,26 @@ const CycleRecord& MissionRuntime::cycle() {
   }
   const double compression = tool_fresh ? std::max(0.0, raw_compression - compression_tare_) : 0.0;
   // Pressed against the ceiling, the tool lies flush with it: its measured attitude fixes the base's tilt.
-  est.X_OI = leveling_.apply(t, compression > params_.pen_contact_compression, est.X_BO, est.X_OI,
-                             params_.extrinsics.X_IS.rotation() * X_ST.rotation(), params_.extrinsics.p_IP);
+  const bool in_contact = compression > params_.pen_contact_compression;
+  est.X_OI = leveling_.apply(t, in_contact, est.X_BO, est.X_OI, params_.extrinsics.X_IS.rotation() * X_ST.rotation(),
+                             params_.extrinsics.p_IP);
+  // Rolling on the ceiling, the tip moves only with the wheels: every prism sample of the contact pins it.
+  {
+    const geometry::RigidTransform X_OT = est.X_OI * params_.extrinsics.X_IS * X_ST;
+    ContactAnchor::Inputs a;
+    a.t_ns = t;
+    a.in_contact = in_contact && tool_fresh;
+    a.compression = compression;
+    a.X_BO = est.X_BO;
+    a.p_OT = X_OT.translation();
+    a.p_OP = est.X_OI * params_.extrinsics.p_IP;
+    a.R_BT = est.X_BO.rotation() * X_OT.rotation();
+    a.p_B_station = params_.p_B_station;
+    a.sigma_p_BT = est.sigma_p_BT_xy;
+    a.prism = &batch_.prism;
+    a.wheels = &batch_.wheels;
+    est.X_BO = anchor_.apply(a);
+  }
 
   const geometry::RigidTransform X_BI = est.X_BO * est.X_OI;
   const geometry::RigidTransform X_BT = geometry::pen_tip_in_building(est.X_BO, est.X_OI, params_.extrinsics, X_ST);

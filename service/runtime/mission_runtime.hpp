@@ -20,6 +20,7 @@
 #include "drivers/robot_interface.hpp"
 #include "missions/plan/plan.hpp"
 #include "missions/sequencer/mission_sequencer.hpp"
+#include "service/runtime/contact_anchor.hpp"
 #include "service/runtime/contact_leveling.hpp"
 #include "service/runtime/sensor_health.hpp"
 #include "service/runtime/state_source.hpp"
@@ -45,6 +46,9 @@ struct RuntimeParams {
   /// The base's tilt from the tool lying flush with the ceiling in contact (ContactLeveling, beyond the
   /// paper; off in the paper configuration).
   ContactLevelingParams contact_leveling;
+  /// The tip in contact from every prism sample of the contact, carried by the wheels' odometry
+  /// (ContactAnchor, beyond the paper; off in the paper configuration).
+  ContactAnchorParams contact_anchor;
   /// Landed: base within this height of home and slower than landed_speed.
   double landed_height = 0.03;
   double landed_speed = 0.05;
@@ -103,6 +107,7 @@ class MissionRuntime {
   drivers::SensorBatch batch_;
   SensorHealth sensor_health_;
   ContactLeveling leveling_;
+  ContactAnchor anchor_;
   CycleRecord record_;
   geometry::RigidTransform X_ST_;
   geometry::RigidTransform X_ST_rest_;

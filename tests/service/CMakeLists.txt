@@ -39,6 +39,9 @@ if(TARGET plumbline::service_runtime)
   plumbline_test(NAME service_contact_leveling_tests LABEL unit
     SOURCES runtime/contact_leveling_test.cpp
     DEPS plumbline::service_runtime)
+  plumbline_test(NAME service_contact_anchor_tests LABEL unit
+    SOURCES runtime/contact_anchor_test.cpp
+    DEPS plumbline::service_runtime)
 endif()
 if(TARGET plumbline::plumbline_experiments)
   plumbline_test(NAME service_mission_experiments_tests LABEL integration TIMEOUT 300
