@@ -174,6 +174,11 @@ describe("dashboard against the service and the mock robot", () => {
     await error.waitFor({ state: "visible" });
     const text = await error.textContent();
     assert.match(text, /line 2/, `the error names no line: ${text}`);
+    // In view, not below the fold (the screenshot shows it).
+    await operator.waitForFunction(() => {
+      const r = document.querySelector('[data-testid="upload-error"]').getBoundingClientRect();
+      return r.top >= 0 && r.bottom <= window.innerHeight;
+    }, null, { timeout: 2000 });
     const plans = await operator.locator("#plan-select option[value]:not([value=''])").count();
     assert.equal(plans, 0, "a bad plan was stored");
     await browser.screenshot(operator, "02-upload-error.png");

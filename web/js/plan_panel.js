@@ -98,6 +98,8 @@ export class PlanPanel {
     const more = (details?.length ?? 0) > 50 ? `<li>… and ${details.length - 50} more</li>` : "";
     box.innerHTML = `<div class="upload-error-title">${escapeHtml(title)}</div>${items.length ? `<ul>${items.join("")}${more}</ul>` : ""}`;
     box.hidden = false;
+    // The box sits under the drop zone, below the fold at 1280 x 800: bring it into view.
+    box.scrollIntoView({ block: "nearest" });
   }
 
   async upload(file) {
