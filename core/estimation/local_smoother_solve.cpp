@@ -6,6 +6,7 @@
 // arithmetic around them. Test: tests/core/estimation/local_smoother_solve_test.cpp.
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -143,60 +144,44 @@ double LocalSmoother::evaluate(bool with_jacobians, double* gradient_max_norm) {
       }
     }
   }
-  // VIO and prism factors on two poses, with their robust losses.
-  auto measurement = [&]<int Rows>(const MeasurementFactor& m, std::integral_constant<int, Rows>) {
-    const int ia = m.a->index;
-    const int ib = m.b->index;
-    const double* params[2] = {m.a->pose, m.b->pose};
+  // VIO and prism factors on one pose (VIO absolute) or two (VIO between, prism), with their robust losses.
+  auto measurement = [&]<int Rows, int Poses>(const MeasurementFactor& m, std::integral_constant<int, Rows>,
+                                               std::integral_constant<int, Poses>) {
+    const Node* on[2] = {m.a, m.b};
+    const double* params[2] = {m.a->pose, Poses == 2 ? m.b->pose : nullptr};
     Eigen::Matrix<double, Rows, 1> r;
-    Eigen::Matrix<double, Rows, 7, Eigen::RowMajor> Ja;
-    Eigen::Matrix<double, Rows, 7, Eigen::RowMajor> Jb;
-    double* jac[2] = {Ja.data(), Jb.data()};
+    std::array<Eigen::Matrix<double, Rows, 7, Eigen::RowMajor>, Poses> Ja;
+    double* jac[Poses];
+    for (int p = 0; p < Poses; ++p) jac[p] = Ja[p].data();
     m.cost->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
     const double sq = r.squaredNorm();
     double rho[3];
     m.loss->Evaluate(sq, rho);
     cost += 0.5 * rho[0];
     if (!with_jacobians) return;
-    Eigen::Matrix<double, Rows, 12> J;
-    J.template leftCols<6>() = to_tangent<Rows>(Ja.data(), plus_jacobians_[ia]);
-    J.template rightCols<6>() = to_tangent<Rows>(Jb.data(), plus_jacobians_[ib]);
-    correct_for_loss<Rows, 12>(rho, sq, r, J);
-    const Eigen::Matrix<double, 12, 12> H = J.transpose() * J;
-    normal_.diagonal(ia).template topLeftCorner<6, 6>() += H.template topLeftCorner<6, 6>();
-    normal_.diagonal(ib).template topLeftCorner<6, 6>() += H.template bottomRightCorner<6, 6>();
-    normal_.add_coupling(ia, ib, H.template topRightCorner<6, 6>());
-    const Eigen::Matrix<double, 12, 1> g = J.transpose() * r;
-    gradient_[ia].template head<6>() += g.template head<6>();
-    gradient_[ib].template head<6>() += g.template tail<6>();
-  };
-  // VIO absolute factors on one pose.
-  auto unary = [&]<int Rows>(const MeasurementFactor& m, std::integral_constant<int, Rows>) {
-    const int ia = m.a->index;
-    const double* params[1] = {m.a->pose};
-    Eigen::Matrix<double, Rows, 1> r;
-    Eigen::Matrix<double, Rows, 7, Eigen::RowMajor> Ja;
-    double* jac[1] = {Ja.data()};
-    m.cost->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
-    const double sq = r.squaredNorm();
-    double rho[3];
-    m.loss->Evaluate(sq, rho);
-    cost += 0.5 * rho[0];
-    if (!with_jacobians) return;
-    Eigen::Matrix<double, Rows, 6> J = to_tangent<Rows>(Ja.data(), plus_jacobians_[ia]);
-    correct_for_loss<Rows, 6>(rho, sq, r, J);
-    normal_.diagonal(ia).template topLeftCorner<6, 6>() += J.transpose() * J;
-    gradient_[ia].template head<6>() += J.transpose() * r;
+    constexpr int kCols = 6 * Poses;
+    Eigen::Matrix<double, Rows, kCols> J;
+    for (int p = 0; p < Poses; ++p) {
+      J.template middleCols<6>(6 * p) = to_tangent<Rows>(Ja[p].data(), plus_jacobians_[on[p]->index]);
+    }
+    correct_for_loss<Rows, kCols>(rho, sq, r, J);
+    const Eigen::Matrix<double, kCols, kCols> H = J.transpose() * J;
+    const Eigen::Matrix<double, kCols, 1> g = J.transpose() * r;
+    for (int p = 0; p < Poses; ++p) {
+      normal_.diagonal(on[p]->index).template topLeftCorner<6, 6>() += H.template block<6, 6>(6 * p, 6 * p);
+      gradient_[on[p]->index].template head<6>() += g.template segment<6>(6 * p);
+    }
+    if constexpr (Poses == 2) normal_.add_coupling(m.a->index, m.b->index, H.template topRightCorner<6, 6>());
   };
   for (const MeasurementFactor& m : measurement_factors_) {
     if (m.b == nullptr) {
       assert(m.cost->num_residuals() == 4);
-      unary(m, std::integral_constant<int, 4>{});
+      measurement(m, std::integral_constant<int, 4>{}, std::integral_constant<int, 1>{});
     } else if (m.cost->num_residuals() == 6) {
-      measurement(m, std::integral_constant<int, 6>{});
+      measurement(m, std::integral_constant<int, 6>{}, std::integral_constant<int, 2>{});
     } else {
       assert(m.cost->num_residuals() == 3);
-      measurement(m, std::integral_constant<int, 3>{});
+      measurement(m, std::integral_constant<int, 3>{}, std::integral_constant<int, 2>{});
     }
   }
   // The prior of what left the window.
