@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/estimator_config.hpp"
+#include "config/policies_config.hpp"
 #include "config/scenario_config.hpp"
 #include "missions/plan/plan_format.hpp"
 #include "service/runtime/lockstep_mission.hpp"
@@ -27,6 +28,7 @@ struct MissionOptions {
   std::string trace;
   std::string state = "estimator";
   std::string estimator = "deploy/config/estimator.json";
+  std::string policies;  // empty: the built-in defaults (what deploy/config/policies.json holds)
   double max_time = 3600.0;
   bool quiet = false;
 };
@@ -65,6 +67,7 @@ int run(const MissionOptions& o) {
   runtime::LockstepOptions options = runtime::options_for(scenario);
   options.perfect_state = o.state == "perfect";
   if (!options.perfect_state) options.estimator = config::load_estimator_params(o.estimator);
+  if (!o.policies.empty()) options.params.navigation = config::load_navigation_params(o.policies);
   options.max_sim_time = o.max_time;
   if (!o.quiet) {
     options.progress = [](const runtime::CycleRecord& r) {
@@ -78,7 +81,8 @@ int run(const MissionOptions& o) {
     if (!trace) throw CLI::Error("io", "cannot write " + o.trace, 2);
     trace << "t_s,phase,believed_x,believed_y,believed_z,true_x,true_y,true_z,target_error_mm,compression_mm,"
              "base_x,base_y,base_z,prism_age_ms,vio_age_ms,ee_vx,ee_vy,ee_wz,p_ST_x,p_ST_y,tilt_deg,policies,"
-             "prism_err_x_mm,prism_err_y_mm,prism_err_z_mm,rot_err_x_deg,rot_err_y_deg,rot_err_z_deg\n";
+             "prism_err_x_mm,prism_err_y_mm,prism_err_z_mm,rot_err_x_deg,rot_err_y_deg,rot_err_z_deg,"
+             "est_base_x,est_base_y,est_base_z,ref_base_x,ref_base_y,ref_base_z,dist_fx,dist_fy,dist_fz,odom_err_x_mm,odom_err_y_mm,odom_err_z_mm,vel_err_x_mm_s,vel_err_y_mm_s,vel_err_z_mm_s,cmd_fx,cmd_fy,cmd_fz,wheels_slipping,normal_force\n";
     options.trace = [&trace](const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
       const Eigen::Vector3d p_true = robot.X_BT().translation();
       const Eigen::Vector3d p_BI = robot.X_BI().translation();
@@ -90,8 +94,21 @@ int run(const MissionOptions& o) {
           1e3 * (X_BI_est * robot.cad_extrinsics().p_IP - robot.X_BI() * robot.true_extrinsics().p_IP);
       const Eigen::AngleAxisd dR(X_BI_est.rotation().transpose() * robot.X_BI().rotation());
       const Eigen::Vector3d rot_err_deg = dR.axis() * dR.angle() * 180.0 / M_PI;
-      char line[768];
-      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f\n",
+      // The base as the controller sees it: its estimate and its reference, both in B, and the
+      // disturbance force acting on it (in B).
+      const Eigen::Vector3d p_BI_est = X_BI_est.translation();
+      const Eigen::Vector3d p_BI_ref = r.state.X_BO * r.navigation->base.X_OI.translation();
+      const Eigen::Vector3d f_dist = robot.disturbance_force();
+      // The estimate in O against the truth in the VIO's own O, which the flight controller tracks.
+      const Eigen::Vector3d odom_err_mm =
+          1e3 * (r.state.X_OI.translation() - (robot.X_BO().inverse() * robot.X_BI()).translation());
+      const Eigen::Vector3d vel_err_mm_s =
+          1e3 * (r.state.v_OI_O - robot.X_BO().rotation().transpose() * robot.base_state().v_BI_B);
+      const Eigen::Vector3d f_cmd = robot.commanded_wrench().force;
+      int slipping = 0;
+      for (const auto& c : robot.end_effector().wheel_contacts()) slipping += c.slipping ? 1 : 0;
+      char line[1024];
+      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.2f\n",
                     to_seconds(r.t_ns), std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.p_BT.x(),
                     r.p_BT.y(), r.p_BT.z(), p_true.x(), p_true.y(), p_true.z(), r.tool_error * 1e3,
                     r.compression * 1e3, p_BI.x(), p_BI.y(), p_BI.z(),
@@ -99,7 +116,11 @@ int run(const MissionOptions& o) {
                     r.navigation->telemetry.ee_velocity_B.y(), r.navigation->telemetry.ee_velocity_B.z(), robot.X_ST().translation().x(),
                     robot.X_ST().translation().y(),
                     std::acos(std::clamp(robot.X_BI().rotation()(2, 2), -1.0, 1.0)) * 180.0 / M_PI, policy_list(r.sequencer.policies).c_str(), prism_err_mm.x(),
-                    prism_err_mm.y(), prism_err_mm.z(), rot_err_deg.x(), rot_err_deg.y(), rot_err_deg.z());
+                    prism_err_mm.y(), prism_err_mm.z(), rot_err_deg.x(), rot_err_deg.y(), rot_err_deg.z(), p_BI_est.x(),
+                    p_BI_est.y(), p_BI_est.z(), p_BI_ref.x(), p_BI_ref.y(), p_BI_ref.z(), f_dist.x(), f_dist.y(),
+                    f_dist.z(), odom_err_mm.x(), odom_err_mm.y(), odom_err_mm.z(),
+                    vel_err_mm_s.x(), vel_err_mm_s.y(), vel_err_mm_s.z(), f_cmd.x(), f_cmd.y(), f_cmd.z(), slipping,
+                    robot.end_effector().total_normal_force());
       trace << line;
     };
   }
@@ -165,6 +186,8 @@ void add_mission_command(CLI::App& app) {
       ->check(CLI::IsMember({"estimator", "perfect"}))
       ->capture_default_str();
   cmd->add_option("--estimator", o->estimator, "estimator parameters (JSON)")->capture_default_str();
+  cmd->add_option("--policies", o->policies,
+                  "navigation policies' tuning (JSON, as deploy/config/policies.json; default: its built-in defaults)");
   cmd->add_option("--max-time", o->max_time, "sensor-time limit [s]")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress line on stderr");
   cmd->callback([o] {

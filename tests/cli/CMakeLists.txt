@@ -48,3 +48,14 @@ add_test(NAME cli_mission_missing_scenario_exit_code COMMAND ${CMAKE_COMMAND} -E
          $<TARGET_FILE:plumbline> mission --plan ${_examples}/single-point.json --seed 1 --quiet
          --scenario ${CMAKE_CURRENT_BINARY_DIR}/no-such-scenario.json)
 set_tests_properties(cli_mission_missing_scenario_exit_code PROPERTIES LABELS unit WILL_FAIL ON)
+# A policies file with a wrong field: the message names the file and the field, exit code 2.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad-policies.json "{\"ee_following\": {\"alpha\": \"fast\"}}\n")
+add_test(NAME cli_mission_bad_policies COMMAND plumbline mission --plan ${_examples}/single-point.json --seed 1
+         --quiet --state perfect --policies ${CMAKE_CURRENT_BINARY_DIR}/bad-policies.json
+         --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json)
+set_tests_properties(cli_mission_bad_policies PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "bad-policies.json: field 'ee_following.alpha': expected a number")
+add_test(NAME cli_mission_bad_policies_exit_code COMMAND plumbline mission --plan ${_examples}/single-point.json
+         --seed 1 --quiet --state perfect --policies ${CMAKE_CURRENT_BINARY_DIR}/bad-policies.json
+         --scenario ${CMAKE_SOURCE_DIR}/missions/scenarios/default.json)
+set_tests_properties(cli_mission_bad_policies_exit_code PROPERTIES LABELS unit WILL_FAIL ON)
