@@ -25,6 +25,17 @@ struct BaseReference {
   /// False: motors off, the flight controller commands no thrust (the robot rests on its legs) and the
   /// rest of the reference is ignored; the next reference with true arms it again.
   bool motors_on = true;
+
+  /// The state estimate at t_ns the reference was computed against. The flight controller closes its
+  /// loop on it (paper, "Robust Sensor Fusion": the local estimate "is directly used in the controller"),
+  /// so the reference and the feedback are in the same O even where the estimate's O has drifted from
+  /// the VIO's own. Without it (valid false) the controller uses the VIO's odometry.
+  struct Feedback {
+    bool valid = false;
+    geometry::RigidTransform X_OI;                      ///< estimated pose of I in O
+    Eigen::Vector3d v_OI_O = Eigen::Vector3d::Zero();   ///< estimated velocity [m/s], in O
+  };
+  Feedback feedback;
 };
 
 /// Speeds of the three omni-wheels of the end-effector [rad/s], positive rolling the platform

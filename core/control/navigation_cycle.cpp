@@ -100,6 +100,7 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
 
   output_.base = base_.step(in.t_ns, base_accel, linear.degenerate, angular.degenerate, in.X_OI, in.v_OI_O,
                             in.w_OI_I, dt);
+  output_.base.feedback = {true, in.X_OI, in.v_OI_O};
 
   // T's attitude in B; without a tool pose T is taken aligned with S (its rest attitude).
   Eigen::Matrix3d R_BT = in.X_BO.rotation() * frames.R_OS;

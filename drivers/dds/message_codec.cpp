@@ -22,7 +22,9 @@ plumbline_msg_Prism to_msg(const PrismSample& s) { return {s.t_ns, vec(s.p_BP)};
 plumbline_msg_ToolPose to_msg(const ToolPoseSample& s) { return {s.t_ns, pose(s.X_ST)}; }
 plumbline_msg_Depth to_msg(const DepthSample& s) { return {s.t_ns, s.distance}; }
 plumbline_msg_BaseReference to_msg(const BaseReference& c) {
-  return {c.t_ns, pose(c.X_OI), vec(c.v_OI_O), vec(c.w_OI_I), vec(c.a_OI_O), vec(c.alpha_OI_I), c.motors_on};
+  return {c.t_ns,         pose(c.X_OI),          vec(c.v_OI_O),         vec(c.w_OI_I),
+          vec(c.a_OI_O),  vec(c.alpha_OI_I),     c.motors_on,           c.feedback.valid,
+          pose(c.feedback.X_OI), vec(c.feedback.v_OI_O)};
 }
 plumbline_msg_WheelSpeeds to_msg(const WheelSpeedCommand& c) {
   plumbline_msg_WheelSpeeds m{};
@@ -46,6 +48,11 @@ BaseReference from_msg(const plumbline_msg_BaseReference& m) {
   c.a_OI_O = vec(m.a_OI_O);
   c.alpha_OI_I = vec(m.alpha_OI_I);
   c.motors_on = m.motors_on;
+  c.feedback.valid = m.has_feedback;
+  if (m.has_feedback) {
+    c.feedback.X_OI = pose(m.feedback_X_OI);
+    c.feedback.v_OI_O = vec(m.feedback_v_OI_O);
+  }
   return c;
 }
 WheelSpeedCommand from_msg(const plumbline_msg_WheelSpeeds& m) {

@@ -9,9 +9,10 @@
 // (|F_O - m (-g_O)| <= max_force_beyond_gravity, |tau_i| <= max_torque_i). The tilt-rotor base applies
 // any force and torque, so no attitude-thrust coupling is modelled.
 //
-// It runs at 200 Hz on the body state expressed in O (the mock robot feeds it X_OI = X_BO(t)^-1 X_BI,
-// the perfect-state feedback the paper's motion capture provided); until the first reference arrives it
-// is disarmed and commands nothing.
+// It runs at 200 Hz on the body state expressed in O that the mock robot gives it: the estimate the
+// latest reference carries (BaseReference::feedback), or without one the true state in the VIO frame
+// X_OI = X_BO(t)^-1 X_BI (the perfect-state feedback the paper's motion capture provided); until the
+// first reference arrives it is disarmed and commands nothing.
 
 #include <optional>
 

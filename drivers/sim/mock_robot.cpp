@@ -100,6 +100,9 @@ MockRobot::~MockRobot() = default;
 void MockRobot::set_base_state(const BodyState& state) {
   base_.state() = state;
   ee_.reset(state);
+  truth_history_.fill(TruthInO{});  // a placed base has no past
+  feedback_error_X_ = geometry::RigidTransform();
+  feedback_error_v_.setZero();
   v_at_last_imu_ = state.v_BI_B;
   t_last_imu_ = t_;
   p_BV_at_last_drift_ = (X_BI() * true_extrinsics_.X_IV).translation();
@@ -112,6 +115,33 @@ void MockRobot::apply(const BaseReference& reference) {
   } else {
     controller_.disarm();
   }
+  if (reference.motors_on && reference.feedback.valid) {
+    const TruthInO truth = truth_at(reference.t_ns);
+    feedback_error_X_ = reference.feedback.X_OI * truth.X_OI.inverse();
+    feedback_error_v_ = reference.feedback.v_OI_O - truth.v_OI_O;
+  } else {
+    feedback_error_X_ = geometry::RigidTransform();
+    feedback_error_v_.setZero();
+  }
+}
+
+MockRobot::TruthInO MockRobot::truth_in_O() const {
+  const BodyState& s = base_.state();
+  const geometry::RigidTransform& X_BO = vio_.X_BO();
+  return {t_, X_BO.inverse() * X_BI(), X_BO.rotation().transpose() * s.v_BI_B};
+}
+
+MockRobot::TruthInO MockRobot::truth_at(TimeNs t_ns) const {
+  if (t_ns >= t_) return truth_in_O();
+  // Newest first: the kept steps are in time order behind truth_next_.
+  const TruthInO* oldest = nullptr;
+  for (std::size_t k = 1; k <= kTruthHistory; ++k) {
+    const TruthInO& e = truth_history_[(truth_next_ + kTruthHistory - k) % kTruthHistory];
+    if (e.t_ns < 0) break;
+    if (e.t_ns <= t_ns) return e;
+    oldest = &e;
+  }
+  return oldest != nullptr ? *oldest : truth_in_O();
 }
 
 void MockRobot::apply(const WheelSpeedCommand& command) { ee_.set_wheel_command(command.omega); }
@@ -145,12 +175,18 @@ void MockRobot::add_floor_forces() {
 
 void MockRobot::step() {
   BodyState& s = base_.state();
+  const TruthInO truth = truth_in_O();
+  truth_history_[truth_next_] = truth;
+  truth_next_ = (truth_next_ + 1) % kTruthHistory;
   if (step_index_ % controller_divider_ == 0) {
-    const geometry::RigidTransform& X_BO = vio_.X_BO();
-    const geometry::RigidTransform X_OI = X_BO.inverse() * X_BI();
-    const Wrench w = controller_.compute(X_OI, X_BO.rotation().transpose() * s.v_BI_B, s.w_BI_I,
-                                         controller_divider_ * dt_);
-    command_.force = X_BO.rotation() * w.force;
+    // What the controller believes: the true state with the latest feedback's error.
+    const geometry::RigidTransform X_OI = feedback_error_X_ * truth.X_OI;
+    const Eigen::Vector3d v_OI_O = truth.v_OI_O + feedback_error_v_;
+    const Wrench w = controller_.compute(X_OI, v_OI_O, s.w_BI_I, controller_divider_ * dt_);
+    // The wrench is in the controller's O; the believed attitude turns it into the body, the true
+    // attitude into B.
+    const Eigen::Matrix3d R_BO_controller = X_BI().rotation() * X_OI.rotation().transpose();
+    command_.force = R_BO_controller * w.force;
     command_.torque = w.torque;
   }
 

@@ -2,9 +2,13 @@
 // The mock robot: physics and sensors of the paper's platform behind the RobotInterface (SPEC 6).
 //
 // One step() advances sensor time by the integrator's fixed step (1 ms) in lock-step with the caller:
-//  1. every 5th step (200 Hz) the flight controller computes its wrench from the true body state in the
-//     VIO frame O, X_OI = X_BO(t)^-1 X_BI (the paper's motion-capture feedback when perfect_state
-//     freezes X_BO), held until the next tick;
+//  1. every 5th step (200 Hz) the flight controller computes its wrench, held until the next tick, from
+//     the body state in O it is given: the estimate the latest BaseReference carries (its feedback),
+//     as the paper's controller runs on the local estimate. The estimate's error against the truth at
+//     its stamp, X_err = X_OI_est X_OI_true(t)^-1 and v_est - v_true(t), is held until the next
+//     reference and applied to the true state X_OI = X_BO(t)^-1 X_BI in the VIO frame O; without a
+//     feedback the controller sees that true state (the paper's motion-capture feedback when
+//     perfect_state freezes X_BO);
 //  2. forces: gravity, the wrench (with the ceiling effect on its upward part), Ornstein-Uhlenbeck
 //     disturbances, the floor under the landing legs, the end-effector's legs and contacts;
 //  3. semi-implicit Euler: velocities, then the friction impulses, then positions;
@@ -13,6 +17,7 @@
 // Ground-truth accessors expose what the software never sees: X_BI, the pen tip X_BT, every mark's true
 // position, the drifting X_BO, the true extrinsics. The same seed gives bit-identical outputs.
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -71,8 +76,21 @@ class MockRobot final : public RobotInterface {
   Eigen::Vector3d disturbance_force() const;
 
  private:
+  /// The true body state in O at one physics step, kept for the controller's feedback error.
+  struct TruthInO {
+    TimeNs t_ns = -1;
+    geometry::RigidTransform X_OI;
+    Eigen::Vector3d v_OI_O = Eigen::Vector3d::Zero();
+  };
+  /// 256 steps (0.256 s at 1 kHz): longer than any command's latency over the robot link.
+  static constexpr std::size_t kTruthHistory = 256;
+
   void add_floor_forces();
   void sample_sensors();
+  TruthInO truth_in_O() const;
+  /// The true state at t_ns: the newest kept step at or before it (the current state when t_ns is now
+  /// or later, the oldest kept one when it is older than the history).
+  TruthInO truth_at(TimeNs t_ns) const;
 
   Scenario scenario_;
   TimeNs period_;
@@ -90,6 +108,11 @@ class MockRobot final : public RobotInterface {
   OrnsteinUhlenbeck3 force_disturbance_;
   OrnsteinUhlenbeck3 torque_disturbance_;
   Wrench command_;  // force in B, torque in I
+  std::array<TruthInO, kTruthHistory> truth_history_{};
+  std::size_t truth_next_ = 0;
+  // The feedback's error against the truth (left, in O), held from one reference to the next.
+  geometry::RigidTransform feedback_error_X_;
+  Eigen::Vector3d feedback_error_v_ = Eigen::Vector3d::Zero();
 
   ImuModel imu_;
   VioModel vio_;

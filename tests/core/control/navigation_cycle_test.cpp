@@ -141,6 +141,11 @@ TEST(NavigationCycle, TelemetryCarriesEachPolicyAndTheResolvedCommands) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(tm.wheel_omega(k), out.wheels.omega[static_cast<std::size_t>(k)]);
   EXPECT_EQ(out.base.t_ns, in.t_ns);
   EXPECT_EQ(out.wheels.t_ns, in.t_ns);
+  // The reference carries the estimate it was computed against: the flight controller's feedback.
+  const bool same_estimate = out.base.feedback.X_OI.translation() == in.X_OI.translation() &&
+                             out.base.feedback.X_OI.rotation() == in.X_OI.rotation() &&
+                             out.base.feedback.v_OI_O == in.v_OI_O;
+  EXPECT_TRUE(out.base.feedback.valid && same_estimate);
 }
 
 TEST(NavigationCycle, DepthServoingBringsABaseThatTracksItsReferenceToTheCeiling) {

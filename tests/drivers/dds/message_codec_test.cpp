@@ -29,6 +29,12 @@ TEST(MessageCodec, SamplesAndCommandsRoundTrip) {
   EXPECT_EQ(ref2.t_ns, 42);
   EXPECT_TRUE(ref2.X_OI.is_nearly_equal_to(X, 1e-15));
   EXPECT_EQ(ref2.alpha_OI_I, ref.alpha_OI_I);
+  EXPECT_FALSE(ref2.feedback.valid);
+  ref.feedback = {true, X.inverse(), {13, 14, 15}};
+  const BaseReference ref3 = from_msg(to_msg(ref));
+  EXPECT_TRUE(ref3.feedback.valid);
+  EXPECT_TRUE(ref3.feedback.X_OI.is_nearly_equal_to(X.inverse(), 1e-15));
+  EXPECT_EQ(ref3.feedback.v_OI_O, Eigen::Vector3d(13, 14, 15));
 
   const WheelSpeedCommand w2 = from_msg(to_msg(WheelSpeedCommand{7, {1.5, -2.5, 3.5}}));
   EXPECT_EQ(w2.omega, (std::array<double, 3>{1.5, -2.5, 3.5}));

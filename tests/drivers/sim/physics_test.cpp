@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "drivers/sim/mock_robot.hpp"
 #include "tests/drivers/sim/sim_test_support.hpp"
@@ -49,6 +51,52 @@ TEST(MockRobotPhysics, DisturbedHoverStaysNearTheReferenceAndMovesWhenTold) {
   }
   EXPECT_GT(worst, 1e-3);  // the disturbance does act
   EXPECT_LT(worst, 0.15);
+}
+
+// The flight controller closes its loop on the estimate a reference carries (its feedback): an estimate
+// 5 cm off in x makes it hold the body 5 cm off the reference, the other way.
+TEST(MockRobotPhysics, TheControllerHoldsTheBodyWhereTheFeedbackSaysTheReferenceIs) {
+  MockRobot robot(quiet_scenario(1.5));
+  const Eigen::Vector3d target = robot.X_BI().translation();
+  const Eigen::Vector3d offset_O(0.05, 0.0, 0.0);
+  for (int i = 0; i < 2000; ++i) {  // 10 s of 200 Hz references
+    BaseReference ref = reference_in_building(robot, target);
+    geometry::RigidTransform X_OI_est = robot.X_OI();
+    X_OI_est.set_translation(X_OI_est.translation() + offset_O);
+    ref.feedback = {true, X_OI_est, robot.X_BO().rotation().transpose() * robot.base_state().v_BI_B};
+    robot.apply(ref);
+    run(robot, 0.005);
+  }
+  const Eigen::Vector3d offset_B = robot.X_BO().rotation() * offset_O;
+  EXPECT_LT((robot.X_BI().translation() - (target - offset_B)).norm(), 1e-3);
+}
+
+// A feedback that equals the truth at its stamp, even 20 ms old while the base moves, changes nothing:
+// the controller takes the estimate's error against the truth at the stamp, not now.
+TEST(MockRobotPhysics, AFeedbackEqualToTheTruthAtItsStampChangesNothing) {
+  MockRobot plain(quiet_scenario(1.5, true));
+  MockRobot with_feedback(quiet_scenario(1.5, true));
+  const Eigen::Vector3d start = plain.X_BI().translation();
+  std::vector<std::pair<TimeNs, std::pair<geometry::RigidTransform, Eigen::Vector3d>>> history;
+  for (int i = 0; i < 800; ++i) {  // 4 s toward a goal 0.4 m away: the base moves at up to ~0.3 m/s
+    const Eigen::Vector3d goal = start + Eigen::Vector3d(0.4, -0.2, 0.1);
+    plain.apply(reference_in_building(plain, goal));
+    BaseReference ref = reference_in_building(with_feedback, goal);
+    history.push_back({with_feedback.now(),
+                       {with_feedback.X_OI(),
+                        with_feedback.X_BO().rotation().transpose() * with_feedback.base_state().v_BI_B}});
+    if (history.size() > 4) {
+      const auto& old = history[history.size() - 5];  // 20 ms old
+      ref.t_ns = old.first;
+      ref.feedback = {true, old.second.first, old.second.second};
+    }
+    with_feedback.apply(ref);
+    run(plain, 0.005);
+    run(with_feedback, 0.005);
+  }
+  EXPECT_GT((plain.X_BI().translation() - start).norm(), 0.3);
+  EXPECT_LT((plain.X_BI().translation() - with_feedback.X_BI().translation()).norm(), 1e-9);
+  EXPECT_LT((plain.base_state().v_BI_B - with_feedback.base_state().v_BI_B).norm(), 1e-9);
 }
 
 TEST(MockRobotPhysics, UnforcedSpringDamperEnergyDecays) {
