@@ -7,6 +7,7 @@
 # ABS_FLIGHTS per seed, four times FLIGHTS unless given.
 # The paper configuration's estimator (one node per IMU sample) runs slower than real time here: the full
 # size takes hours; the table says which size made it.
+# PLUMBLINE=path runs another build of the binary (a copy, so the tree can be rebuilt meanwhile).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -14,7 +15,7 @@ seeds=${SEEDS:-3}
 trials=${TRIALS:-40}
 flights=${FLIGHTS:-5}
 abs_flights=${ABS_FLIGHTS:-$((4 * flights))}
-bin=build/bin/plumbline
+bin=${PLUMBLINE:-build/bin/plumbline}
 [ -x "$bin" ] || { echo "results.sh: build first (deploy/test.sh)"; exit 1; }
 out=docs/results
 mkdir -p "$out"
