@@ -56,6 +56,7 @@ void EndEffector::reset(const BodyState& base) {
   yaw_ = geometry::yaw_of(R_BT_);
   yaw_rate_ = 0.0;
   in_contact_ = false;
+  held_level_ = false;
   contacts_ = {};
   omega_ = {0.0, 0.0, 0.0};
   omega_cmd_ = {0.0, 0.0, 0.0};
@@ -83,13 +84,25 @@ void EndEffector::update_rigid_pose(const BodyState& base) {
   p_BT_ = p_BS + R_BS * Eigen::Vector3d(0.0, 0.0, params_.rest_height);
 }
 
-void EndEffector::update_orientation(const BodyState& base) {
-  if (in_contact_) {
-    R_BT_ = geometry::rotation_z(yaw_);  // the wheels hold the platform level against the ceiling
-  } else {
-    const Eigen::Matrix3d R_BS = base.R_BI * X_IS_.rotation();
-    R_BT_ = R_BS * geometry::rotation_z(wrap_angle(yaw_ - geometry::yaw_of(R_BS)));
+bool EndEffector::reaches_ceiling(const Eigen::Matrix3d& R_BT) const {
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d p = p_BT_ + R_BT * r_T_[i];
+    if (p.z() > ceiling_.height(p.x(), p.y())) return true;
   }
+  return false;
+}
+
+void EndEffector::update_orientation(const BodyState& base) {
+  // Free, the platform's roll and pitch follow the base. As soon as a wheel of it reaches the ceiling, the
+  // ceiling levels it (the legs' tilt stiffness is weak), and it stays level while it still would: its
+  // three wheels then share the push. Levelling only while a wheel of the level platform touched made a
+  // tilted base flip it between the two attitudes every step, one wheel carrying the whole push and the
+  // platform sliding on that single wheel (it slid 12 cm in 4 s of spring loading at a 2.4 deg tilt).
+  const Eigen::Matrix3d R_BS = base.R_BI * X_IS_.rotation();
+  const Eigen::Matrix3d R_free = R_BS * geometry::rotation_z(wrap_angle(yaw_ - geometry::yaw_of(R_BS)));
+  const Eigen::Matrix3d R_level = geometry::rotation_z(yaw_);
+  held_level_ = reaches_ceiling(R_free) || reaches_ceiling(R_level);
+  R_BT_ = held_level_ ? R_level : R_free;
 }
 
 Eigen::Vector3d EndEffector::wheel_point(int i) const { return p_BT_ + R_BT_ * r_T_[i]; }
@@ -150,7 +163,7 @@ void EndEffector::add_forces(BaseBody& base) {
   base.add_torque(Eigen::Vector3d(0.0, 0.0, -tau));
 
   // Tilt: the legs' spread resists the base tilting against the level platform (the ceiling takes it).
-  if (in_contact_) {
+  if (held_level_) {
     // Rotation vector of S relative to T: its axis is the same in T and S coordinates.
     const Eigen::Vector3d tilt_S = geometry::log_so3(R_BT_.transpose() * R_BS);
     const Eigen::Vector3d tilt_rate_S = w_S - R_BS.transpose() * Eigen::Vector3d(0.0, 0.0, yaw_rate_);

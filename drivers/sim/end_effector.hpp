@@ -3,7 +3,7 @@
 // with three omni-wheels (or rigid skids), carrying the pen tip T at its center (SPEC 6, paper "Method").
 //
 // Compliant mode (springs): the platform is a body of its own with position p_BT, velocity and yaw; its
-// roll and pitch follow the base while free and the ceiling (level) while in contact. The legs act in S
+// roll and pitch follow the base while free and the ceiling (level) once a wheel reaches it. The legs act in S
 // as a spring-damper K d + C d' with K = diag(k_lateral, k_lateral, k_z), d = R_BS^T (p_BT - p_BS) -
 // (0, 0, h_0), plus stiff end stops at 20 mm lateral travel and 30 mm compression; a weak yaw spring
 // couples the yaws, and while the ceiling holds the platform level the legs resist the base's tilt
@@ -83,6 +83,8 @@ class EndEffector {
   struct FrictionBody;
   void update_rigid_pose(const BodyState& base);
   void update_orientation(const BodyState& base);
+  /// True when a wheel of the platform, at its position and the attitude R_BT, reaches the ceiling.
+  bool reaches_ceiling(const Eigen::Matrix3d& R_BT) const;
   Eigen::Vector3d wheel_point(int i) const;
   void add_contact_forces(BaseBody& base);
 
@@ -107,6 +109,7 @@ class EndEffector {
   double yaw_torque_ = 0.0;
 
   bool in_contact_ = false;
+  bool held_level_ = false;  // the ceiling holds the platform level (compliant mode)
   std::array<WheelContact, 3> contacts_{};
   std::array<double, 3> omega_cmd_{0.0, 0.0, 0.0};
   std::array<double, 3> omega_{0.0, 0.0, 0.0};

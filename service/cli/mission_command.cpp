@@ -82,7 +82,7 @@ int run(const MissionOptions& o) {
     trace << "t_s,phase,believed_x,believed_y,believed_z,true_x,true_y,true_z,target_error_mm,compression_mm,"
              "base_x,base_y,base_z,prism_age_ms,vio_age_ms,ee_vx,ee_vy,ee_wz,p_ST_x,p_ST_y,tilt_deg,policies,"
              "prism_err_x_mm,prism_err_y_mm,prism_err_z_mm,rot_err_x_deg,rot_err_y_deg,rot_err_z_deg,"
-             "est_base_x,est_base_y,est_base_z,ref_base_x,ref_base_y,ref_base_z,dist_fx,dist_fy,dist_fz,odom_err_x_mm,odom_err_y_mm,odom_err_z_mm,vel_err_x_mm_s,vel_err_y_mm_s,vel_err_z_mm_s,cmd_fx,cmd_fy,cmd_fz,wheels_slipping,normal_force\n";
+             "est_base_x,est_base_y,est_base_z,ref_base_x,ref_base_y,ref_base_z,dist_fx,dist_fy,dist_fz,odom_err_x_mm,odom_err_y_mm,odom_err_z_mm,vel_err_x_mm_s,vel_err_y_mm_s,vel_err_z_mm_s,cmd_fx,cmd_fy,cmd_fz,wheels_slipping,normal_force,normal_1,normal_2,normal_3,wheel_speed_1,wheel_speed_2,wheel_speed_3\n";
     options.trace = [&trace](const runtime::CycleRecord& r, const drivers::sim::MockRobot& robot) {
       const Eigen::Vector3d p_true = robot.X_BT().translation();
       const Eigen::Vector3d p_BI = robot.X_BI().translation();
@@ -105,10 +105,12 @@ int run(const MissionOptions& o) {
       const Eigen::Vector3d vel_err_mm_s =
           1e3 * (r.state.v_OI_O - robot.X_BO().rotation().transpose() * robot.base_state().v_BI_B);
       const Eigen::Vector3d f_cmd = robot.commanded_wrench().force;
+      const auto& contacts = robot.end_effector().wheel_contacts();
+      const auto wheel_speeds = robot.end_effector().wheel_speeds();
       int slipping = 0;
       for (const auto& c : robot.end_effector().wheel_contacts()) slipping += c.slipping ? 1 : 0;
       char line[1024];
-      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.2f\n",
+      std::snprintf(line, sizeof line, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.4f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f\n",
                     to_seconds(r.t_ns), std::string(missions::phase_name(r.sequencer.phase)).c_str(), r.p_BT.x(),
                     r.p_BT.y(), r.p_BT.z(), p_true.x(), p_true.y(), p_true.z(), r.tool_error * 1e3,
                     r.compression * 1e3, p_BI.x(), p_BI.y(), p_BI.z(),
@@ -120,7 +122,8 @@ int run(const MissionOptions& o) {
                     p_BI_est.y(), p_BI_est.z(), p_BI_ref.x(), p_BI_ref.y(), p_BI_ref.z(), f_dist.x(), f_dist.y(),
                     f_dist.z(), odom_err_mm.x(), odom_err_mm.y(), odom_err_mm.z(),
                     vel_err_mm_s.x(), vel_err_mm_s.y(), vel_err_mm_s.z(), f_cmd.x(), f_cmd.y(), f_cmd.z(), slipping,
-                    robot.end_effector().total_normal_force());
+                    robot.end_effector().total_normal_force(), contacts[0].normal_force, contacts[1].normal_force,
+                    contacts[2].normal_force, wheel_speeds[0], wheel_speeds[1], wheel_speeds[2]);
       trace << line;
     };
   }

@@ -45,6 +45,33 @@ TEST(LockstepMission, SinglePointIsMarkedWithinToleranceForEverySeed) {
   }
 }
 
+// In contact the ceiling holds the platform level on its three wheels, whatever the base's lean (1.5 to 3
+// deg in contact). When it levelled the platform only while a wheel of the level platform touched, a
+// leaning base made it flip between level and leaning every step: 40 % of NAVIGATE had one wheel or none
+// carrying the push, the platform slid on its single wheel and a point failed (estimator, seed 12).
+TEST(LockstepMission, InContactTheThreeWheelsShareThePush) {
+  drivers::sim::Scenario scenario = config::load_scenario(kRoot + "/missions/scenarios/default.json");
+  scenario.seed = 12;
+  LockstepOptions options = options_for(scenario);
+  options.perfect_state = false;  // the estimator's tilt error adds to the lean the controller holds
+  long contact_cycles = 0, fewer_wheels = 0;
+  options.trace = [&](const CycleRecord& r, const drivers::sim::MockRobot& robot) {
+    const missions::Phase p = r.sequencer.phase;
+    if (p != missions::Phase::kNavigate && p != missions::Phase::kMark) return;
+    ++contact_cycles;
+    int touching = 0;
+    for (const drivers::sim::WheelContact& c : robot.end_effector().wheel_contacts()) {
+      touching += c.normal_force > 0.0 ? 1 : 0;
+    }
+    fewer_wheels += touching < 3 ? 1 : 0;
+  };
+  const LockstepResult r = run_lockstep_mission("test", load_plan("square-100mm.json"), scenario, options);
+  ASSERT_TRUE(r.finished) << r.end_reason;
+  EXPECT_EQ(r.report.summary.in, 4u);
+  ASSERT_GT(contact_cycles, 1000);
+  EXPECT_EQ(fewer_wheels, 0) << "of " << contact_cycles << " cycles in NAVIGATE and MARK";
+}
+
 TEST(LockstepMission, TheSameSeedFliesTheSameMission) {
   const LockstepResult a = fly("single-point.json", 7);
   const LockstepResult b = fly("single-point.json", 7);
