@@ -25,6 +25,38 @@ Eigen::Matrix3d rotation_about_z(double yaw) {
 // The rotation about O's z with the heading of R.
 Eigen::Matrix3d heading_only(const Eigen::Matrix3d& R) { return rotation_about_z(geometry::yaw_of(R)); }
 
+// cos and sin of a small angle: for |x| < 0.1 the Maclaurin series to x^10 and x^11 (the next terms,
+// below 2e-21 and 2e-22, are under double rounding), cheaper than sincos; std::cos, std::sin beyond.
+void cos_sin(double x, double& c, double& s) {
+  if (!(std::abs(x) < 0.1)) {
+    c = std::cos(x);
+    s = std::sin(x);
+    return;
+  }
+  const double x2 = x * x;
+  c = 1.0 + x2 * (-1.0 / 2.0 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 + x2 * (-1.0 / 3628800.0)))));
+  s = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 + x2 * (-1.0 / 39916800.0))))));
+}
+
+// rotation_about_z(yaw_of(R) + turn) without atan2 and with the turn's sine and cosine from cos_sin:
+// (cos, sin) of R's heading is its first column's horizontal part normalized, and the sum of the angles
+// is the product of the rotations (equal to rounding).
+Eigen::Matrix3d heading_turned(const Eigen::Matrix3d& R, double turn) {
+  double c0 = 1.0, s0 = 0.0;  // atan2(0, 0) = 0: R's x axis vertical
+  const double r = std::sqrt(R(0, 0) * R(0, 0) + R(1, 0) * R(1, 0));
+  if (r > 0.0) {
+    c0 = R(0, 0) / r;
+    s0 = R(1, 0) / r;
+  }
+  double ct = 1.0, st = 0.0;
+  cos_sin(turn, ct, st);
+  const double c = c0 * ct - s0 * st;
+  const double s = s0 * ct + c0 * st;
+  Eigen::Matrix3d T;
+  T << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return T;
+}
+
 // The acceleration that brings velocity v to rest in one step, within the limit.
 Eigen::Vector3d braking(const Eigen::Vector3d& v, double dt, double limit) { return clip_norm(-v / dt, limit); }
 
@@ -67,7 +99,7 @@ const BaseReference& BaseReferenceIntegrator::step(TimeNs t_ns, const Eigen::Mat
   if (limits_.level_attitude) {
     // w_O = (0, 0, w_z): Exp(w_O dt) R turns R's heading by w_z dt, so the level rotation with the new
     // heading is rotation_z(yaw_of(R) + w_z dt), without the exponential and the product.
-    reference_.X_OI.set_rotation(rotation_about_z(geometry::yaw_of(reference_.X_OI.rotation()) + w_O_.z() * dt));
+    reference_.X_OI.set_rotation(heading_turned(reference_.X_OI.rotation(), w_O_.z() * dt));
   } else {
     reference_.X_OI.set_rotation(geometry::exp_so3(w_O_ * dt) * reference_.X_OI.rotation());
   }
@@ -98,22 +130,33 @@ void BaseReferenceIntegrator::hold_within_lead(const geometry::RigidTransform& X
   }
   reference_.X_OI.set_translation(X_OI.translation() + lead);
 
-  // Rotation lead, measured in O: R_ref = Exp(phi) R_est. The trace gives cos |phi| cheaply; the
-  // axis is only needed beyond the limit.
-  const Eigen::Matrix3d R_lead = reference_.X_OI.rotation() * X_OI.rotation().transpose();
-  if (0.5 * (R_lead.trace() - 1.0) >= cos_max_angle_lead_) {
+  // Rotation lead, measured in O: R_ref = Exp(phi) R_est. The trace gives cos |phi| cheaply
+  // (trace(R_ref R_est^T) is the elementwise product's sum, without the matrix product); the axis is only
+  // needed beyond the limit.
+  const Eigen::Matrix3d& R_ref = reference_.X_OI.rotation();
+  const Eigen::Matrix3d& R_est = X_OI.rotation();
+  if (0.5 * (R_ref.cwiseProduct(R_est).sum() - 1.0) >= cos_max_angle_lead_) {
     return;
   }
   // |phi| > max_angle_lead: vee of R's skew part is sin|phi| times the axis, which fixes the axis unless
   // |phi| is near pi (sin small: then the logarithm). Held on the boundary: Exp(axis max_angle_lead) R_est
-  // by Rodrigues with the limit's sine and cosine precomputed.
+  // by Rodrigues, cos I + sin hat(axis) + (1 - cos) axis axis^T, with the limit's sine and cosine
+  // precomputed.
+  const Eigen::Matrix3d R_lead = R_ref * R_est.transpose();
   const Eigen::Vector3d s_axis(0.5 * (R_lead(2, 1) - R_lead(1, 2)), 0.5 * (R_lead(0, 2) - R_lead(2, 0)),
                                0.5 * (R_lead(1, 0) - R_lead(0, 1)));
   const double s_norm = s_axis.norm();
   const Eigen::Vector3d axis = s_norm > 1e-3 ? Eigen::Vector3d(s_axis / s_norm) : geometry::log_so3(R_lead).normalized();
-  const Eigen::Matrix3d K = geometry::hat(axis);
-  const Eigen::Matrix3d R_limit = Eigen::Matrix3d::Identity() + sin_max_angle_lead_ * K + (1.0 - cos_max_angle_lead_) * (K * K);
-  reference_.X_OI.set_rotation(R_limit * X_OI.rotation());
+  Eigen::Matrix3d R_limit = (1.0 - cos_max_angle_lead_) * (axis * axis.transpose());
+  R_limit.diagonal().array() += cos_max_angle_lead_;
+  const Eigen::Vector3d s = sin_max_angle_lead_ * axis;
+  R_limit(1, 0) += s.z();
+  R_limit(0, 1) -= s.z();
+  R_limit(0, 2) += s.y();
+  R_limit(2, 0) -= s.y();
+  R_limit(2, 1) += s.x();
+  R_limit(1, 2) -= s.x();
+  reference_.X_OI.set_rotation(R_limit * R_est);
   const double outward = (w_O_ - w_OI_O).dot(axis);
   if (outward > 0.0) w_O_ -= outward * axis;
 }
