@@ -34,10 +34,11 @@ EndEffectorIntegrator::Output EndEffectorIntegrator::step(const Eigen::Vector3d&
     velocity_B_.z() = clip(velocity_B_.z() + alpha * dt, limits_.max_yaw_rate);
   }
   Output out;
-  const Eigen::Matrix3d R_TB = R_BT.transpose();
-  const Eigen::Vector3d v_T = R_TB * Eigen::Vector3d(velocity_B_.x(), velocity_B_.y(), 0.0);
-  const double w_T = (R_TB * Eigen::Vector3d(0.0, 0.0, velocity_B_.z())).z();
-  out.twist_T = Eigen::Vector3d(v_T.x(), v_T.y(), w_T);
+  // v_T = (R_BT^T (v_x, v_y, 0)).xy and w_T = (R_BT^T (0, 0, w_z)).z, written out without the zero terms.
+  const double v_x = velocity_B_.x();
+  const double v_y = velocity_B_.y();
+  out.twist_T = Eigen::Vector3d(R_BT(0, 0) * v_x + R_BT(1, 0) * v_y, R_BT(0, 1) * v_x + R_BT(1, 1) * v_y,
+                                R_BT(2, 2) * velocity_B_.z());
   out.omega = kinematics_.inverse(out.twist_T);
   const double fastest = out.omega.cwiseAbs().maxCoeff();
   if (fastest > wheels_.max_wheel_speed) {

@@ -102,8 +102,10 @@ const NavigationOutput& NavigationCycle::step(const NavigationInputs& in) {
                             in.w_OI_I, dt);
   output_.base.feedback = {true, in.X_OI, in.v_OI_O};
 
-  // T's attitude in B; without a tool pose T is taken aligned with S (its rest attitude).
-  Eigen::Matrix3d R_BT = in.X_BO.rotation() * frames.R_OS;
+  // T's attitude in B; without a tool pose T is taken aligned with S (its rest attitude). R_BS = R_BO R_OS,
+  // which is X_BI's rotation when R_IS is the identity (R_OS = R_OI).
+  Eigen::Matrix3d R_BT = policies_.tool_camera_aligned() ? frames.X_BI.rotation()
+                                                         : Eigen::Matrix3d(in.X_BO.rotation() * frames.R_OS);
   if (in.has_tool_pose) {
     R_BT = R_BT * in.X_ST.rotation();
   }

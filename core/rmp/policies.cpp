@@ -31,32 +31,50 @@ Eigen::Matrix<double, 6, 3> end_effector_jacobian() {
   return kJ;
 }
 
-namespace {
-
-PolicyFrames shared_frames(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics) {
-  return {in.X_BO * in.X_OI, in.X_OI.rotation() * extrinsics.X_IS.rotation()};
+// Products with an identity R_IS are skipped: exactly equal (R I = R for finite R).
+bool tool_camera_aligned(const geometry::RobotExtrinsics& extrinsics) {
+  return extrinsics.X_IS.rotation() == Eigen::Matrix3d::Identity();
 }
 
-PolicyValue ee_navigation_at(const PolicyInputs& in, const PolicyFrames& frames,
-                             const geometry::RobotExtrinsics& extrinsics, const EeNavigationParams& p) {
-  PolicyValue out;  // task axes: B's; R_XC = I
+namespace {
+
+PolicyFrames shared_frames(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics, bool aligned) {
+  PolicyFrames frames{in.X_BO * in.X_OI, in.X_OI.rotation()};
+  if (!aligned) frames.R_OS = in.X_OI.rotation() * extrinsics.X_IS.rotation();
+  return frames;
+}
+
+// A policy's value reset to "not valid, zero metric, task axes = configuration axes", in place.
+void reset(PolicyValue& out) {
+  out.task.f.setZero();
+  out.task.metric.setZero();
+  out.R_XC.setIdentity();
+  out.identity_jacobian = true;
+  out.valid = false;
+}
+
+void ee_navigation_at(const PolicyInputs& in, const PolicyFrames& frames, const geometry::RobotExtrinsics& extrinsics,
+                      bool aligned, const EeNavigationParams& p, PolicyValue& out) {
+  reset(out);  // task axes: B's; R_XC = I
   if (!in.has_tool_pose) {
-    return out;
+    return;
   }
   // p_BT = (X_BO X_OI X_IS X_ST).p = X_BI (X_IS p_ST) (geometry::pen_tip_in_building, translation only).
-  const Eigen::Vector3d p_BT = frames.X_BI * (extrinsics.X_IS * in.X_ST.translation());
+  const Eigen::Vector3d p_IT = aligned ? Eigen::Vector3d(in.X_ST.translation() + extrinsics.X_IS.translation())
+                                       : Eigen::Vector3d(extrinsics.X_IS * in.X_ST.translation());
+  const Eigen::Vector3d p_BT = frames.X_BI * p_IT;
   const Eigen::Vector2d error = (in.p_BT_target - p_BT).head<2>();
   out.task.f.head<2>() = attractor_accel<2>(error, in.v_ee_B - in.v_BT_target, p.attractor) + in.a_BT_target;
   out.task.metric(kX) = p.weight;
   out.task.metric(kY) = p.weight;
   out.valid = true;
-  return out;
 }
 
-PolicyValue ee_following_at(const PolicyInputs& in, const PolicyFrames& frames, const EeFollowingParams& p) {
-  PolicyValue out;  // task axes: O's (gravity-aligned); R_XC = I
+void ee_following_at(const PolicyInputs& in, const PolicyFrames& frames, const EeFollowingParams& p,
+                     PolicyValue& out) {
+  reset(out);  // task axes: O's (gravity-aligned); R_XC = I
   if (!in.has_tool_pose) {
-    return out;
+    return;
   }
   // x = -(horizontal offset of T from S), x_0 = 0, in O. Taken horizontally, not along S's axes: pushing
   // 15 N at 0.18 m above I tilts the base, and h_0 x tilt (12 mm at 0.1 rad) would read as an offset that
@@ -69,7 +87,6 @@ PolicyValue ee_following_at(const PolicyInputs& in, const PolicyFrames& frames, 
   out.task.metric(kX) = p.weight;
   out.task.metric(kY) = p.weight;
   out.valid = true;
-  return out;
 }
 
 // prism_plane_geometry without phi (an atan2), which prism tracking needs only on its fallback branch;
@@ -98,17 +115,16 @@ PrismPlaneGeometry plane_geometry(const geometry::RigidTransform& X_BI, const Ei
   return g;
 }
 
-PolicyValue prism_tracking_at(const PolicyInputs& in, const PolicyFrames& frames,
-                              const geometry::RobotExtrinsics& extrinsics, const PrismTrackingParams& p,
-                              double cos_plane_max_angle) {
-  PolicyValue out;
+void prism_tracking_at(const PolicyInputs& in, const PolicyFrames& frames, const geometry::RobotExtrinsics& extrinsics,
+                       const PrismTrackingParams& p, double cos_plane_max_angle, PolicyValue& out) {
+  reset(out);
   out.R_XC = in.X_OI.rotation().transpose();
   out.identity_jacobian = false;
   double cos_phi_lever = 0.0, sin_phi_lever = 0.0;
   const PrismPlaneGeometry g = plane_geometry(frames.X_BI, extrinsics.p_IP, in.p_B_station,
                                               p.min_horizontal_distance, cos_phi_lever, sin_phi_lever);
   if (!g.valid) {
-    return out;
+    return;
   }
   const double yaw_rate = in.w_OI_I.z();
   const double j_switch = g.lever_horizontal * cos_plane_max_angle;
@@ -124,41 +140,30 @@ PolicyValue prism_tracking_at(const PolicyInputs& in, const PolicyFrames& frames
     out.task.metric(kYaw) = p.weight * j_switch * j_switch;
   }
   out.valid = true;
-  return out;
 }
 
-}  // namespace
-
-PolicyValue ee_navigation(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
-                          const EeNavigationParams& p) {
-  return ee_navigation_at(in, shared_frames(in, extrinsics), extrinsics, p);
-}
-
-PolicyValue spring_loading(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
-                           const SpringLoadingParams& p) {
-  PolicyValue out;
+void spring_loading_at(const PolicyInputs& in, const SpringLoadingParams& p, PolicyValue& out) {
+  reset(out);
   // Task axes: O's (gravity-aligned), R_XC = I. Raising the base by dz shortens p_ST's z by about dz
   // (exactly along z_S; O's z is within the base's tilt of it), so the compression grows by dz. Pushing
   // along z_S instead would, once the 15 N push tilts the base, drag the base reference sideways at
   // sin(tilt) times the loading speed.
-  (void)extrinsics;
   if (!in.has_tool_pose) {
-    return out;
+    return;
   }
   const double compression = p.unloaded_height - in.X_ST.translation().z() - in.spring_tare;
   out.task.f(kZ) = attractor_accel(p.set_point - compression, in.v_OI_O.z(), p.attractor);
   const double excess = compression - p.set_point;
   out.task.metric(kZ) = excess > 0.0 ? p.weight * std::exp(-p.decay * excess) : p.weight;
   out.valid = true;
-  return out;
 }
 
-PolicyValue depth_servoing(const PolicyInputs& in, const DepthServoingParams& p) {
-  PolicyValue out;
+void depth_servoing_at(const PolicyInputs& in, const DepthServoingParams& p, PolicyValue& out) {
+  reset(out);
   out.R_XC = in.X_OI.rotation().transpose();
   out.identity_jacobian = false;
   if (!in.has_depth) {
-    return out;
+    return;
   }
   // Raising the base along z_I by dz shortens the distance by dz: accelerate up by the excess distance.
   // In flight the platform sits lower than its unloaded height by the springs' sag under its own weight
@@ -168,12 +173,37 @@ PolicyValue depth_servoing(const PolicyInputs& in, const DepthServoingParams& p)
   out.task.f(kZ) = attractor_accel(distance - p.contact_distance, v_z_I, p.attractor);
   out.task.metric(kZ) = p.weight;
   out.valid = true;
+}
+
+}  // namespace
+
+PolicyValue ee_navigation(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
+                          const EeNavigationParams& p) {
+  PolicyValue out;
+  const bool aligned = tool_camera_aligned(extrinsics);
+  ee_navigation_at(in, shared_frames(in, extrinsics, aligned), extrinsics, aligned, p, out);
+  return out;
+}
+
+PolicyValue spring_loading(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
+                           const SpringLoadingParams& p) {
+  (void)extrinsics;
+  PolicyValue out;
+  spring_loading_at(in, p, out);
+  return out;
+}
+
+PolicyValue depth_servoing(const PolicyInputs& in, const DepthServoingParams& p) {
+  PolicyValue out;
+  depth_servoing_at(in, p, out);
   return out;
 }
 
 PolicyValue ee_following(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
                          const EeFollowingParams& p) {
-  return ee_following_at(in, shared_frames(in, extrinsics), p);
+  PolicyValue out;
+  ee_following_at(in, shared_frames(in, extrinsics, tool_camera_aligned(extrinsics)), p, out);
+  return out;
 }
 
 PrismPlaneGeometry prism_plane_geometry(const geometry::RigidTransform& X_BI, const Eigen::Vector3d& p_IP,
@@ -187,20 +217,27 @@ PrismPlaneGeometry prism_plane_geometry(const geometry::RigidTransform& X_BI, co
 
 PolicyValue prism_tracking(const PolicyInputs& in, const geometry::RobotExtrinsics& extrinsics,
                            const PrismTrackingParams& p) {
-  return prism_tracking_at(in, shared_frames(in, extrinsics), extrinsics, p, std::cos(p.plane_max_angle));
+  PolicyValue out;
+  prism_tracking_at(in, shared_frames(in, extrinsics, tool_camera_aligned(extrinsics)), extrinsics, p,
+                    std::cos(p.plane_max_angle), out);
+  return out;
 }
 
 PolicyEvaluator::PolicyEvaluator(const PolicyParams& params, const geometry::RobotExtrinsics& extrinsics)
-    : params_(params), extrinsics_(extrinsics), cos_plane_max_angle_(std::cos(params.prism_tracking.plane_max_angle)) {}
+    : params_(params),
+      extrinsics_(extrinsics),
+      cos_plane_max_angle_(std::cos(params.prism_tracking.plane_max_angle)),
+      tool_camera_aligned_(rmp::tool_camera_aligned(extrinsics)) {}
 
 PolicyFrames PolicyEvaluator::evaluate(const PolicyInputs& in, std::array<PolicyValue, kPolicyCount>& out) const {
-  const PolicyFrames frames = shared_frames(in, extrinsics_);
-  out[index_of(PolicyId::kEeNavigation)] = ee_navigation_at(in, frames, extrinsics_, params_.ee_navigation);
-  out[index_of(PolicyId::kSpringLoading)] = spring_loading(in, extrinsics_, params_.spring_loading);
-  out[index_of(PolicyId::kDepthServoing)] = depth_servoing(in, params_.depth_servoing);
-  out[index_of(PolicyId::kEeFollowing)] = ee_following_at(in, frames, params_.ee_following);
-  out[index_of(PolicyId::kPrismTracking)] =
-      prism_tracking_at(in, frames, extrinsics_, params_.prism_tracking, cos_plane_max_angle_);
+  const PolicyFrames frames = shared_frames(in, extrinsics_, tool_camera_aligned_);
+  ee_navigation_at(in, frames, extrinsics_, tool_camera_aligned_, params_.ee_navigation,
+                   out[index_of(PolicyId::kEeNavigation)]);
+  spring_loading_at(in, params_.spring_loading, out[index_of(PolicyId::kSpringLoading)]);
+  depth_servoing_at(in, params_.depth_servoing, out[index_of(PolicyId::kDepthServoing)]);
+  ee_following_at(in, frames, params_.ee_following, out[index_of(PolicyId::kEeFollowing)]);
+  prism_tracking_at(in, frames, extrinsics_, params_.prism_tracking, cos_plane_max_angle_,
+                    out[index_of(PolicyId::kPrismTracking)]);
   return frames;
 }
 

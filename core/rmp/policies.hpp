@@ -95,6 +95,9 @@ struct PolicyFrames {
   Eigen::Matrix3d R_OS = Eigen::Matrix3d::Identity();  ///< R_OI R_IS
 };
 
+/// Whether the tool camera's rotation in I is exactly the identity (then products with it are skipped).
+bool tool_camera_aligned(const geometry::RobotExtrinsics& extrinsics);
+
 /// The five policies of one control cycle, indexed by PolicyId (what NavigationCycle runs at 200 Hz).
 /// Gives the values of the five functions above, but computes the frames they share once (returned
 /// for the caller's own use), and the constants of its parameters once at construction.
@@ -105,11 +108,14 @@ class PolicyEvaluator {
   PolicyFrames evaluate(const PolicyInputs& in, std::array<PolicyValue, kPolicyCount>& out) const;
 
   const PolicyParams& params() const { return params_; }
+  /// The tool camera's rotation in I is exactly the identity (the default extrinsics): R_OS = R_OI.
+  bool tool_camera_aligned() const { return tool_camera_aligned_; }
 
  private:
   PolicyParams params_;
   geometry::RobotExtrinsics extrinsics_;
   double cos_plane_max_angle_;
+  bool tool_camera_aligned_;
 };
 
 /// The geometry prism tracking works with, exposed for tests and telemetry.
