@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/rmp/fast_atan2.hpp"
+
 namespace plumbline::rmp {
 namespace {
 
@@ -135,7 +137,7 @@ void prism_tracking_at(const PolicyInputs& in, const PolicyFrames& frames, const
     out.task.f(kYaw) = f_d / g.jacobian;
     out.task.metric(kYaw) = p.weight * g.jacobian * g.jacobian;
   } else {
-    const double phi = std::atan2(sin_phi_lever, cos_phi_lever);
+    const double phi = fast_atan2(sin_phi_lever, cos_phi_lever);  // within 1 ulp of std::atan2
     out.task.f(kYaw) = attractor_accel(-phi, yaw_rate, p.fallback);
     out.task.metric(kYaw) = p.weight * j_switch * j_switch;
   }
