@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 namespace plumbline::estimation {
 namespace {
@@ -11,7 +12,90 @@ void insert_sorted(std::vector<int>& v, int x) {
   if (it == v.end() || *it != x) v.insert(it, x);
 }
 
+using Packet = Eigen::internal::packet_traits<double>::type;
+constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
+
+/// One padded column as whole packets.
+template <int Rows>
+struct Column {
+  static_assert(Rows % kPacket == 0);
+  static constexpr int kPackets = Rows / kPacket;
+  Packet p[kPackets];
+  static Column load(const double* x) {
+    Column c;
+    for (int i = 0; i < kPackets; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
+    return c;
+  }
+  void store(double* x) const {
+    for (int i = 0; i < kPackets; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
+  }
+  /// this -= a s
+  void subtract_scaled(const double* a, double s) {
+    const Packet ps = Eigen::internal::pset1<Packet>(s);
+    for (int i = 0; i < kPackets; ++i) {
+      p[i] = Eigen::internal::psub(p[i], Eigen::internal::pmul(Eigen::internal::ploadu<Packet>(a + i * kPacket), ps));
+    }
+  }
+  void scale(double s) {
+    const Packet ps = Eigen::internal::pset1<Packet>(s);
+    for (int i = 0; i < kPackets; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
+  }
+};
+
 }  // namespace
+
+bool BlockCholesky::cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal) {
+  // Right-looking by columns over whole padded columns: the entries above the diagonal take garbage
+  // until they are zeroed at the end, the lower triangle (and the zero padding row) is exact.
+  using Col = Column<kRows>;
+  double* a = A.data();
+  for (int j = 0; j < kBlock; ++j) {
+    const double d = a[j * kRows + j];
+    if (!(d > 0.0)) return false;
+    const double l = std::sqrt(d);
+    const double inv = 1.0 / l;
+    inverse_diagonal[j] = inv;
+    Col cj = Col::load(a + j * kRows);
+    cj.scale(inv);
+    cj.store(a + j * kRows);
+    a[j * kRows + j] = l;
+    for (int k = j + 1; k < kBlock; ++k) {
+      Col ck = Col::load(a + k * kRows);
+      ck.subtract_scaled(a + j * kRows, a[j * kRows + k]);
+      ck.store(a + k * kRows);
+    }
+  }
+  for (int j = 1; j < kBlock; ++j) A.col(j).head(j).setZero();
+  return true;
+}
+
+void BlockCholesky::solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W) {
+  // W L^T = H by columns of W: W_i = (H_i - sum_{k<i} W_k L_ik) / L_ii, right-looking.
+  using Col = Column<kRows>;
+  double* w = W.data();
+  for (int i = 0; i < kBlock; ++i) {
+    Col ci = Col::load(w + i * kRows);
+    ci.scale(inverse_diagonal[i]);
+    ci.store(w + i * kRows);
+    for (int k = i + 1; k < kBlock; ++k) {
+      Col ck = Col::load(w + k * kRows);
+      ck.subtract_scaled(w + i * kRows, L(k, i));
+      ck.store(w + k * kRows);
+    }
+  }
+}
+
+void BlockCholesky::subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C) {
+  // C_j -= sum_k A_k B_jk, one column of C held in registers.
+  using Col = Column<kRows>;
+  const double* a = A.data();
+  double* c = C.data();
+  for (int j = 0; j < kBlock; ++j) {
+    Col cj = Col::load(c + j * kRows);
+    for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k));
+    cj.store(c + j * kRows);
+  }
+}
 
 void BlockCholesky::analyze(int n, const std::vector<std::pair<int, int>>& pairs, const std::vector<int>& order) {
   assert(static_cast<int>(order.size()) == n);
@@ -43,7 +127,7 @@ void BlockCholesky::analyze(int n, const std::vector<std::pair<int, int>>& pairs
   }
   blocks_.resize(count);
   factor_.resize(count);
-  llt_.resize(n);
+  inverse_diagonal_.resize(n);
   updates_.clear();
   update_start_.assign(n + 1, 0);
   for (int p = 0; p < n; ++p) {
@@ -100,42 +184,69 @@ void BlockCholesky::scale(const std::vector<Vector>& s) {
 }
 
 bool BlockCholesky::factorize(const std::vector<Vector>& damping) {
-  factor_ = blocks_;
-  if (!damping.empty()) {
-    for (int p = 0; p < n_; ++p) factor_[diag_index_[p]].diagonal() += damping[node_[p]];
-  }
+  // L starts as the lower half of H + diag(damping): the diagonal blocks, and H_qp = H_pq^T at (p, q).
   for (int p = 0; p < n_; ++p) {
-    Eigen::LLT<Block>& llt = llt_[p];
-    llt.compute(factor_[diag_index_[p]]);
-    if (llt.info() != Eigen::Success) return false;
+    PaddedBlock& D = factor_[diag_index_[p]];
+    D.topRows<kBlock>() = blocks_[diag_index_[p]];
+    D.row(kBlock).setZero();
+    if (!damping.empty()) D.diagonal() += damping[node_[p]];
     const int begin = row_start_[p];
     const int end = begin + static_cast<int>(upper_[p].size());
-    for (int k = begin; k < end; ++k) llt.matrixL().solveInPlace(factor_[k]);
+    for (int k = begin; k < end; ++k) {
+      factor_[k].topRows<kBlock>() = blocks_[k].transpose();
+      factor_[k].row(kBlock).setZero();
+    }
+  }
+  for (int p = 0; p < n_; ++p) {
+    if (!cholesky_in_place(factor_[diag_index_[p]], inverse_diagonal_[p])) return false;
+    const PaddedBlock& L = factor_[diag_index_[p]];
+    const int begin = row_start_[p];
+    const int end = begin + static_cast<int>(upper_[p].size());
+    for (int k = begin; k < end; ++k) solve_transposed_in_place(L, inverse_diagonal_[p], factor_[k]);
     for (int u = update_start_[p]; u < update_start_[p + 1]; u += 3) {
-      const Block& A = factor_[updates_[u]];
-      const Block& B = factor_[updates_[u + 1]];
-      factor_[updates_[u + 2]].noalias() -= A.transpose() * B;
+      subtract_product_transposed(factor_[updates_[u + 1]], factor_[updates_[u]], factor_[updates_[u + 2]]);
     }
   }
   return true;
 }
 
 void BlockCholesky::solve(std::vector<Vector>& b) const {
-  // U^T y = b, first position first: y_p = L_pp^-1 b_p, then b_q -= U_pq^T y_p.
+  // L y = b, first position first: y_p = L_pp^-1 b_p, then b_q -= L_qp y_p.
   for (int p = 0; p < n_; ++p) {
     Vector& bp = b[node_[p]];
-    llt_[p].matrixL().solveInPlace(bp);
+    const PaddedBlock& L = factor_[diag_index_[p]];
+    const Vector& inv = inverse_diagonal_[p];
+    for (int j = 0; j < kBlock; ++j) {
+      const double y = bp[j] * inv[j];
+      bp[j] = y;
+      for (int i = j + 1; i < kBlock; ++i) bp[i] -= L(i, j) * y;
+    }
     const std::vector<int>& nb = upper_[p];
     for (std::size_t a = 0; a < nb.size(); ++a) {
-      b[node_[nb[a]]].noalias() -= factor_[row_start_[p] + a].transpose() * bp;
+      Padded acc = Padded::Zero();
+      const PaddedBlock& W = factor_[row_start_[p] + a];
+      for (int k = 0; k < kBlock; ++k) acc += W.col(k) * bp[k];
+      b[node_[nb[a]]] -= acc.head<kBlock>();
     }
   }
-  // U x = y, last position first: x_p = U_pp^-1 (y_p - sum_q U_pq x_q).
+  // L^T x = y, last position first: x_p = L_pp^-T (y_p - sum_q L_qp^T x_q).
   for (int p = n_ - 1; p >= 0; --p) {
     Vector& bp = b[node_[p]];
     const std::vector<int>& nb = upper_[p];
-    for (std::size_t a = 0; a < nb.size(); ++a) bp.noalias() -= factor_[row_start_[p] + a] * b[node_[nb[a]]];
-    llt_[p].matrixU().solveInPlace(bp);
+    for (std::size_t a = 0; a < nb.size(); ++a) {
+      Padded x;
+      x.head<kBlock>() = b[node_[nb[a]]];
+      x[kBlock] = 0.0;
+      const PaddedBlock& W = factor_[row_start_[p] + a];
+      for (int k = 0; k < kBlock; ++k) bp[k] -= W.col(k).dot(x);
+    }
+    const PaddedBlock& L = factor_[diag_index_[p]];
+    const Vector& inv = inverse_diagonal_[p];
+    for (int j = kBlock - 1; j >= 0; --j) {
+      double s = bp[j];
+      for (int i = j + 1; i < kBlock; ++i) s -= L(i, j) * bp[i];
+      bp[j] = s * inv[j];
+    }
   }
 }
 

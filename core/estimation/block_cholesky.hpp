@@ -9,14 +9,15 @@
 // run of them between two measurement nodes condenses into one link of those two (fill: one block per
 // eliminated node), and what remains is a narrow band over the measurement nodes; the time order alone
 // would fill the whole band a measurement factor spans (7 to 13 nodes in paper mode).
-// factorize() is the right-looking block Cholesky H = U^T U on that pattern (U_pp = chol(H_pp)^T,
-// U_pq = U_pp^-T H_pq, H_qr -= U_pq^T U_pr), with fixed-size Eigen blocks; solve() the two triangular
-// sweeps. The assembled matrix stays untouched, so a damped retry factors it again.
+// factorize() is the right-looking block Cholesky H = L L^T on that pattern (L_pp = chol(H_pp),
+// L_qp = H_qp L_pp^-T, H_rq -= L_rp L_qp^T), held by columns padded to 16 rows (whole packets, no
+// remainder) with its own kernels: at 15 x 15 Eigen's general product and triangular solve spent most of
+// their time packing and dispatching (a lazy coefficient product was slower still). solve() the two
+// triangular sweeps. The assembled matrix stays untouched, so a damped retry factors it again.
 
 #include <utility>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace plumbline::estimation {
@@ -52,6 +53,15 @@ class BlockCholesky {
   int size() const { return n_; }
 
  private:
+  static constexpr int kRows = 16;
+  using PaddedBlock = Eigen::Matrix<double, kRows, kBlock>;
+  /// A = L L^T in place (lower triangle; the strict upper one zeroed); false if not positive definite.
+  static bool cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal);
+  /// W <- W L^-T.
+  static void solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W);
+  /// C -= A B^T (over the 15 columns).
+  static void subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C);
+
   /// Index in blocks_ of the stored block of positions (p, q), p < q (must exist).
   int find(int p, int q) const;
 
@@ -62,10 +72,13 @@ class BlockCholesky {
   std::vector<int> diag_index_;          // position -> its diagonal block in blocks_
   std::vector<int> row_start_;           // position -> index in blocks_ of (p, upper_[p][0])
   std::vector<Block> blocks_;            // the assembled matrix (its upper half) on the factor's pattern
-  std::vector<Block> factor_;            // U, same layout
-  std::vector<Eigen::LLT<Block>> llt_;   // chol(H_pp) per position, U_pp = L^T
-  // For each position p, the targets of H_qr -= U_pq^T U_pr for the pairs (a <= b) of upper_[p]:
-  // triples (index of U_pq, index of U_pr, target index) flattened, and where each position's begin.
+  // L, same layout: the diagonal index holds L_pp (lower triangle), the index of (p, q) holds L_qp (rows
+  // of q, columns of p); column-major, 16 rows of which the last is zero.
+  using Padded = Eigen::Matrix<double, kRows, 1>;
+  std::vector<PaddedBlock> factor_;
+  std::vector<Vector> inverse_diagonal_;  // 1 / L_pp(i, i) per position
+  // For each position p, the targets of H_rq -= L_rp L_qp^T for the pairs (a <= b) of upper_[p]:
+  // triples (index of L_qp, index of L_rp, target index) flattened, and where each position's begin.
   std::vector<int> updates_;
   std::vector<int> update_start_;
 };
