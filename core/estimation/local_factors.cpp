@@ -27,7 +27,10 @@ ImuFactor::ImuFactor(const ImuPreintegration* preintegration, double gravity)
   refresh();
 }
 
-void ImuFactor::refresh() { sqrt_info_ = sqrt_information(pre_->covariance().topLeftCorner<9, 9>()); }
+void ImuFactor::refresh() {
+  sqrt_info_ = sqrt_information(pre_->covariance().topLeftCorner<9, 9>());
+  sqrt_info_transposed_ = sqrt_info_.transpose();
+}
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Matrix3d R_i = pose_rotation(parameters[0]);
@@ -54,40 +57,37 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, dou
 
   const Matrix3d Jr_inv = right_jacobian_inverse_so3(r_R);
   const Matrix3d R_iT = R_i.transpose();
-  if (jacobians[0] != nullptr) {
-    Eigen::Matrix<double, 9, 6> J = Eigen::Matrix<double, 9, 6>::Zero();
-    J.block<3, 3>(0, 0) = -Jr_inv * R_j.transpose() * R_i;
-    J.block<3, 3>(3, 0) = hat(u_v);
-    J.block<3, 3>(6, 0) = hat(u_p);
-    J.block<3, 3>(6, 3) = -R_iT;
-    pose_jacobian_to_ambient<9>(parameters[0], (sqrt_info_ * J).eval(), jacobians[0]);
-  }
+  // The tangent Jacobian on [pose_i, v_i, b_i, pose_j, v_j] (9 x 24), whitened as one product of its
+  // transpose (whole packets over its 24 rows) with sqrt_info^T.
+  Eigen::Matrix<double, 9, 24> J = Eigen::Matrix<double, 9, 24>::Zero();
+  J.block<3, 3>(0, 0) = -Jr_inv * R_j.transpose() * R_i;
+  J.block<3, 3>(3, 0) = hat(u_v);
+  J.block<3, 3>(6, 0) = hat(u_p);
+  J.block<3, 3>(6, 3) = -R_iT;
+  J.block<3, 3>(3, 6) = -R_iT;
+  J.block<3, 3>(6, 6) = -R_iT * dt;
+  J.block<3, 3>(0, 12) = -Jr_inv * E.transpose() * right_jacobian_so3(dR_corr_phi) * pre_->dR_dbg();
+  J.block<3, 3>(3, 9) = -pre_->dv_dba();
+  J.block<3, 3>(3, 12) = -pre_->dv_dbg();
+  J.block<3, 3>(6, 9) = -pre_->dp_dba();
+  J.block<3, 3>(6, 12) = -pre_->dp_dbg();
+  J.block<3, 3>(0, 15) = Jr_inv;
+  J.block<3, 3>(6, 18) = R_iT;
+  J.block<3, 3>(3, 21) = R_iT;
+  const Eigen::Matrix<double, 24, 9> Jt = J.transpose();
+  Eigen::Matrix<double, 24, 9> Wt;  // (sqrt_info J)^T
+  Wt.noalias() = Jt.lazyProduct(sqrt_info_transposed_);
+  const auto pose = [&](int col, int block) {
+    pose_jacobian_to_ambient<9>(parameters[block], Eigen::Matrix<double, 9, 6>(Wt.middleRows<6>(col).transpose()),
+                                jacobians[block]);
+  };
+  if (jacobians[0] != nullptr) pose(0, 0);
   if (jacobians[1] != nullptr) {
-    Eigen::Matrix<double, 9, 3> J = Eigen::Matrix<double, 9, 3>::Zero();
-    J.block<3, 3>(3, 0) = -R_iT;
-    J.block<3, 3>(6, 0) = -R_iT * dt;
-    Eigen::Map<Eigen::Matrix<double, 9, 3, Eigen::RowMajor>>{jacobians[1]} = sqrt_info_ * J;
+    Eigen::Map<Eigen::Matrix<double, 3, 9>>{jacobians[1]} = Wt.middleRows<3>(6);  // row-major 9 x 3
   }
-  if (jacobians[2] != nullptr) {
-    Eigen::Matrix<double, 9, 6> J = Eigen::Matrix<double, 9, 6>::Zero();
-    J.block<3, 3>(0, 3) = -Jr_inv * E.transpose() * right_jacobian_so3(dR_corr_phi) * pre_->dR_dbg();
-    J.block<3, 3>(3, 0) = -pre_->dv_dba();
-    J.block<3, 3>(3, 3) = -pre_->dv_dbg();
-    J.block<3, 3>(6, 0) = -pre_->dp_dba();
-    J.block<3, 3>(6, 3) = -pre_->dp_dbg();
-    Eigen::Map<Eigen::Matrix<double, 9, 6, Eigen::RowMajor>>{jacobians[2]} = sqrt_info_ * J;
-  }
-  if (jacobians[3] != nullptr) {
-    Eigen::Matrix<double, 9, 6> J = Eigen::Matrix<double, 9, 6>::Zero();
-    J.block<3, 3>(0, 0) = Jr_inv;
-    J.block<3, 3>(6, 3) = R_iT;
-    pose_jacobian_to_ambient<9>(parameters[3], (sqrt_info_ * J).eval(), jacobians[3]);
-  }
-  if (jacobians[4] != nullptr) {
-    Eigen::Matrix<double, 9, 3> J = Eigen::Matrix<double, 9, 3>::Zero();
-    J.block<3, 3>(3, 0) = R_iT;
-    Eigen::Map<Eigen::Matrix<double, 9, 3, Eigen::RowMajor>>{jacobians[4]} = sqrt_info_ * J;
-  }
+  if (jacobians[2] != nullptr) Eigen::Map<Eigen::Matrix<double, 6, 9>>{jacobians[2]} = Wt.middleRows<6>(9);
+  if (jacobians[3] != nullptr) pose(15, 3);
+  if (jacobians[4] != nullptr) Eigen::Map<Eigen::Matrix<double, 3, 9>>{jacobians[4]} = Wt.bottomRows<3>();
   return true;
 }
 

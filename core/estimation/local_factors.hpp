@@ -51,6 +51,7 @@ class ImuFactor final : public ceres::SizedCostFunction<9, 7, 3, 6, 7, 3> {
   const ImuPreintegration* pre_;
   Eigen::Vector3d g_O_;
   Eigen::Matrix<double, 9, 9> sqrt_info_;
+  Eigen::Matrix<double, 9, 9> sqrt_info_transposed_;
 };
 
 /// Parameters: bias_i [6], bias_j [6].

@@ -113,18 +113,29 @@ double LocalSmoother::evaluate(bool with_jacobians, double* gradient_max_norm) {
       link.factor->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
       cost += 0.5 * r.squaredNorm();
       if (with_jacobians) {
-        Eigen::Matrix<double, 9, kNodeTangent> Ja;
-        Ja.leftCols<6>() = to_tangent<9>(J0.data(), plus_jacobians_[k]);
-        Ja.middleCols<3>(kVelOffset) = J1;
-        Ja.rightCols<6>() = J2;
-        Eigen::Matrix<double, 9, 9> Jb;
-        Jb.leftCols<6>() = to_tangent<9>(J3.data(), plus_jacobians_[k + 1]);
-        Jb.rightCols<3>() = J4;
-        normal_.diagonal(k).noalias() += Ja.transpose() * Ja;
-        normal_.diagonal(k + 1).topLeftCorner<9, 9>().noalias() += Jb.transpose() * Jb;
-        normal_.add_coupling(k, k + 1, (Ja.transpose() * Jb).eval());
-        gradient_[k].noalias() += Ja.transpose() * r;
-        gradient_[k + 1].head<9>().noalias() += Jb.transpose() * r;
+        // J^T on [node k | pose and velocity of node k + 1] (24 x 9, one column per residual; the
+        // row-major ambient Jacobians are their own transposes), so J^T J is a product of whole packets
+        // (Eigen's general product on these shapes spent most of its time packing).
+        using Transposed = Eigen::Matrix<double, 24, 9>;
+        Transposed Jt;
+        const auto pose_rows = [&](const double* ambient, const PosePlusJacobian& P, int row) {
+          const Eigen::Map<const Eigen::Matrix<double, 7, 9>> At(ambient);
+          Jt.middleRows<3>(row).noalias() = P.topLeftCorner<4, 3>().transpose() * At.topRows<4>();
+          Jt.middleRows<3>(row + 3) = At.bottomRows<3>();
+        };
+        pose_rows(J0.data(), plus_jacobians_[k], 0);
+        Jt.middleRows<3>(kVelOffset) = Eigen::Map<const Eigen::Matrix<double, 3, 9>>(J1.data());
+        Jt.middleRows<6>(kBiasOffset) = Eigen::Map<const Eigen::Matrix<double, 6, 9>>(J2.data());
+        pose_rows(J3.data(), plus_jacobians_[k + 1], kNodeTangent);
+        Jt.bottomRows<3>() = Eigen::Map<const Eigen::Matrix<double, 3, 9>>(J4.data());
+        Eigen::Matrix<double, 24, 24> H;
+        H.noalias() = Jt.lazyProduct(Jt.transpose());
+        const Eigen::Matrix<double, 24, 1> g = Jt.lazyProduct(r);
+        normal_.diagonal(k) += H.topLeftCorner<kNodeTangent, kNodeTangent>();
+        normal_.diagonal(k + 1).topLeftCorner<9, 9>() += H.bottomRightCorner<9, 9>();
+        normal_.add_coupling(k, k + 1, H.topRightCorner<kNodeTangent, 9>());
+        gradient_[k] += g.head<kNodeTangent>();
+        gradient_[k + 1].head<9>() += g.tail<9>();
       }
     }
     {
@@ -165,8 +176,10 @@ double LocalSmoother::evaluate(bool with_jacobians, double* gradient_max_norm) {
       J.template middleCols<6>(6 * p) = to_tangent<Rows>(Ja[p].data(), plus_jacobians_[on[p]->index]);
     }
     correct_for_loss<Rows, kCols>(rho, sq, r, J);
-    const Eigen::Matrix<double, kCols, kCols> H = J.transpose() * J;
-    const Eigen::Matrix<double, kCols, 1> g = J.transpose() * r;
+    const Eigen::Matrix<double, kCols, Rows> Jt = J.transpose();
+    Eigen::Matrix<double, kCols, kCols> H;
+    H.noalias() = Jt.lazyProduct(Jt.transpose());
+    const Eigen::Matrix<double, kCols, 1> g = Jt.lazyProduct(r);
     for (int p = 0; p < Poses; ++p) {
       normal_.diagonal(on[p]->index).template topLeftCorner<6, 6>() += H.template block<6, 6>(6 * p, 6 * p);
       gradient_[on[p]->index].template head<6>() += g.template segment<6>(6 * p);
