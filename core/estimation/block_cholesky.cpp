@@ -15,85 +15,83 @@ void insert_sorted(std::vector<int>& v, int x) {
 using Packet = Eigen::internal::packet_traits<double>::type;
 constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
 
-/// One padded column as whole packets.
+/// One padded column as whole packets, from packet `first` on (the rows above are not touched).
 template <int Rows>
 struct Column {
   static_assert(Rows % kPacket == 0);
   static constexpr int kPackets = Rows / kPacket;
   Packet p[kPackets];
-  static Column load(const double* x) {
+  static Column load(const double* x, int first = 0) {
     Column c;
-    for (int i = 0; i < kPackets; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
+    for (int i = first; i < kPackets; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
     return c;
   }
-  void store(double* x) const {
-    for (int i = 0; i < kPackets; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
+  void store(double* x, int first = 0) const {
+    for (int i = first; i < kPackets; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
   }
   /// this -= a s
-  void subtract_scaled(const double* a, double s) {
+  void subtract_scaled(const double* a, double s, int first = 0) {
     const Packet ps = Eigen::internal::pset1<Packet>(s);
-    for (int i = 0; i < kPackets; ++i) {
+    for (int i = first; i < kPackets; ++i) {
       p[i] = Eigen::internal::psub(p[i], Eigen::internal::pmul(Eigen::internal::ploadu<Packet>(a + i * kPacket), ps));
     }
   }
-  void scale(double s) {
+  void scale(double s, int first = 0) {
     const Packet ps = Eigen::internal::pset1<Packet>(s);
-    for (int i = 0; i < kPackets; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
+    for (int i = first; i < kPackets; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
   }
 };
 
 }  // namespace
 
 bool BlockCholesky::cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal) {
-  // Right-looking by columns over whole padded columns: the entries above the diagonal take garbage
-  // until they are zeroed at the end, the lower triangle (and the zero padding row) is exact.
+  // Left-looking by columns, each held in registers from the packet of its diagonal down:
+  // L_j = (A_j - sum_{k<j} L_k L_jk) / L_jj. Only the lower triangle of A is read.
   using Col = Column<kRows>;
   double* a = A.data();
   for (int j = 0; j < kBlock; ++j) {
-    const double d = a[j * kRows + j];
+    const int first = j / kPacket;
+    double* aj = a + j * kRows;
+    Col cj = Col::load(aj, first);
+    for (int k = 0; k < j; ++k) cj.subtract_scaled(a + k * kRows, a[k * kRows + j], first);
+    cj.store(aj, first);
+    const double d = aj[j];
     if (!(d > 0.0)) return false;
     const double l = std::sqrt(d);
     const double inv = 1.0 / l;
     inverse_diagonal[j] = inv;
-    Col cj = Col::load(a + j * kRows);
-    cj.scale(inv);
-    cj.store(a + j * kRows);
-    a[j * kRows + j] = l;
-    for (int k = j + 1; k < kBlock; ++k) {
-      Col ck = Col::load(a + k * kRows);
-      ck.subtract_scaled(a + j * kRows, a[j * kRows + k]);
-      ck.store(a + k * kRows);
-    }
+    cj.scale(inv, first);
+    cj.store(aj, first);
+    aj[j] = l;
+    for (int i = 0; i < j; ++i) aj[i] = 0.0;
   }
-  for (int j = 1; j < kBlock; ++j) A.col(j).head(j).setZero();
   return true;
 }
 
 void BlockCholesky::solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W) {
-  // W L^T = H by columns of W: W_i = (H_i - sum_{k<i} W_k L_ik) / L_ii, right-looking.
+  // W L^T = H by columns of W, left-looking: W_i = (H_i - sum_{k<i} W_k L_ik) / L_ii.
   using Col = Column<kRows>;
   double* w = W.data();
   for (int i = 0; i < kBlock; ++i) {
     Col ci = Col::load(w + i * kRows);
+    for (int k = 0; k < i; ++k) ci.subtract_scaled(w + k * kRows, L(i, k));
     ci.scale(inverse_diagonal[i]);
     ci.store(w + i * kRows);
-    for (int k = i + 1; k < kBlock; ++k) {
-      Col ck = Col::load(w + k * kRows);
-      ck.subtract_scaled(w + i * kRows, L(k, i));
-      ck.store(w + k * kRows);
-    }
   }
 }
 
-void BlockCholesky::subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C) {
-  // C_j -= sum_k A_k B_jk, one column of C held in registers.
+void BlockCholesky::subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C,
+                                                bool lower_only) {
+  // C_j -= sum_k A_k B_jk, one column of C held in registers (from the packet of the diagonal down for
+  // a diagonal block, whose upper triangle is never read).
   using Col = Column<kRows>;
   const double* a = A.data();
   double* c = C.data();
   for (int j = 0; j < kBlock; ++j) {
-    Col cj = Col::load(c + j * kRows);
-    for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k));
-    cj.store(c + j * kRows);
+    const int first = lower_only ? j / kPacket : 0;
+    Col cj = Col::load(c + j * kRows, first);
+    for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k), first);
+    cj.store(c + j * kRows, first);
   }
 }
 
@@ -204,7 +202,8 @@ bool BlockCholesky::factorize(const std::vector<Vector>& damping) {
     const int end = begin + static_cast<int>(upper_[p].size());
     for (int k = begin; k < end; ++k) solve_transposed_in_place(L, inverse_diagonal_[p], factor_[k]);
     for (int u = update_start_[p]; u < update_start_[p + 1]; u += 3) {
-      subtract_product_transposed(factor_[updates_[u + 1]], factor_[updates_[u]], factor_[updates_[u + 2]]);
+      subtract_product_transposed(factor_[updates_[u + 1]], factor_[updates_[u]], factor_[updates_[u + 2]],
+                                  updates_[u] == updates_[u + 1]);
     }
   }
   return true;

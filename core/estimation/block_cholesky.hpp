@@ -55,12 +55,14 @@ class BlockCholesky {
  private:
   static constexpr int kRows = 16;
   using PaddedBlock = Eigen::Matrix<double, kRows, kBlock>;
-  /// A = L L^T in place (lower triangle; the strict upper one zeroed); false if not positive definite.
+  /// A = L L^T in place from A's lower triangle (the strict upper one zeroed); false if not positive
+  /// definite.
   static bool cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal);
   /// W <- W L^-T.
   static void solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W);
-  /// C -= A B^T (over the 15 columns).
-  static void subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C);
+  /// C -= A B^T (over the 15 columns); only C's lower triangle (whole packets of it) if lower_only.
+  static void subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C,
+                                          bool lower_only);
 
   /// Index in blocks_ of the stored block of positions (p, q), p < q (must exist).
   int find(int p, int q) const;
