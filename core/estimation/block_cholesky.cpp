@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 namespace plumbline::estimation {
 namespace {
@@ -15,62 +17,78 @@ void insert_sorted(std::vector<int>& v, int x) {
 using Packet = Eigen::internal::packet_traits<double>::type;
 constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
 
-/// One padded column as whole packets, from packet `first` on (the rows above are not touched).
-template <int Rows>
+constexpr int kColumnRows = 16;  // BlockCholesky::kRows
+constexpr int kColumns = 15;     // BlockCholesky::kBlock
+
+/// One padded column as whole packets, from packet `First` on (the rows above are not touched); the
+/// bounds are compile-time so the packets stay in registers.
+template <int First>
 struct Column {
-  static_assert(Rows % kPacket == 0);
-  static constexpr int kPackets = Rows / kPacket;
+  static_assert(kColumnRows % kPacket == 0);
+  static constexpr int kPackets = kColumnRows / kPacket;
   Packet p[kPackets];
-  static Column load(const double* x, int first = 0) {
+  static Column load(const double* x) {
     Column c;
-    for (int i = first; i < kPackets; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
+    for (int i = First; i < kPackets; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
     return c;
   }
-  void store(double* x, int first = 0) const {
-    for (int i = first; i < kPackets; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
+  void store(double* x) const {
+    for (int i = First; i < kPackets; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
   }
   /// this -= a s
-  void subtract_scaled(const double* a, double s, int first = 0) {
+  void subtract_scaled(const double* a, double s) {
     const Packet ps = Eigen::internal::pset1<Packet>(s);
-    for (int i = first; i < kPackets; ++i) {
+    for (int i = First; i < kPackets; ++i) {
       p[i] = Eigen::internal::psub(p[i], Eigen::internal::pmul(Eigen::internal::ploadu<Packet>(a + i * kPacket), ps));
     }
   }
-  void scale(double s, int first = 0) {
+  void scale(double s) {
     const Packet ps = Eigen::internal::pset1<Packet>(s);
-    for (int i = first; i < kPackets; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
+    for (int i = First; i < kPackets; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
   }
 };
+
+/// f(std::integral_constant<int, j>) for j = 0 .. kColumns - 1, unrolled.
+template <typename F>
+void for_each_column(F&& f) {
+  [&]<int... J>(std::integer_sequence<int, J...>) { (f(std::integral_constant<int, J>{}), ...); }(
+      std::make_integer_sequence<int, kColumns>{});
+}
 
 }  // namespace
 
 bool BlockCholesky::cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal) {
   // Left-looking by columns, each held in registers from the packet of its diagonal down:
   // L_j = (A_j - sum_{k<j} L_k L_jk) / L_jj. Only the lower triangle of A is read.
-  using Col = Column<kRows>;
+  static_assert(kRows == kColumnRows && kBlock == kColumns);
   double* a = A.data();
-  for (int j = 0; j < kBlock; ++j) {
-    const int first = j / kPacket;
-    double* aj = a + j * kRows;
-    Col cj = Col::load(aj, first);
-    for (int k = 0; k < j; ++k) cj.subtract_scaled(a + k * kRows, a[k * kRows + j], first);
-    cj.store(aj, first);
-    const double d = aj[j];
-    if (!(d > 0.0)) return false;
+  bool ok = true;
+  for_each_column([&]<int J>(std::integral_constant<int, J>) {
+    if (!ok) return;
+    using Col = Column<J / kPacket>;
+    double* aj = a + J * kRows;
+    Col cj = Col::load(aj);
+    for (int k = 0; k < J; ++k) cj.subtract_scaled(a + k * kRows, a[k * kRows + J]);
+    cj.store(aj);
+    const double d = aj[J];
+    if (!(d > 0.0)) {
+      ok = false;
+      return;
+    }
     const double l = std::sqrt(d);
     const double inv = 1.0 / l;
-    inverse_diagonal[j] = inv;
-    cj.scale(inv, first);
-    cj.store(aj, first);
-    aj[j] = l;
-    for (int i = 0; i < j; ++i) aj[i] = 0.0;
-  }
-  return true;
+    inverse_diagonal[J] = inv;
+    cj.scale(inv);
+    cj.store(aj);
+    aj[J] = l;
+    for (int i = 0; i < J; ++i) aj[i] = 0.0;
+  });
+  return ok;
 }
 
 void BlockCholesky::solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W) {
   // W L^T = H by columns of W, left-looking: W_i = (H_i - sum_{k<i} W_k L_ik) / L_ii.
-  using Col = Column<kRows>;
+  using Col = Column<0>;
   double* w = W.data();
   for (int i = 0; i < kBlock; ++i) {
     Col ci = Col::load(w + i * kRows);
@@ -84,15 +102,23 @@ void BlockCholesky::subtract_product_transposed(const PaddedBlock& A, const Padd
                                                 bool lower_only) {
   // C_j -= sum_k A_k B_jk, one column of C held in registers (from the packet of the diagonal down for
   // a diagonal block, whose upper triangle is never read).
-  using Col = Column<kRows>;
   const double* a = A.data();
   double* c = C.data();
-  for (int j = 0; j < kBlock; ++j) {
-    const int first = lower_only ? j / kPacket : 0;
-    Col cj = Col::load(c + j * kRows, first);
-    for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k), first);
-    cj.store(c + j * kRows, first);
+  if (!lower_only) {
+    using Col = Column<0>;
+    for (int j = 0; j < kBlock; ++j) {
+      Col cj = Col::load(c + j * kRows);
+      for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k));
+      cj.store(c + j * kRows);
+    }
+    return;
   }
+  for_each_column([&]<int J>(std::integral_constant<int, J>) {
+    using Col = Column<J / kPacket>;
+    Col cj = Col::load(c + J * kRows);
+    for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(J, k));
+    cj.store(c + J * kRows);
+  });
 }
 
 void BlockCholesky::analyze(int n, const std::vector<std::pair<int, int>>& pairs, const std::vector<int>& order) {

@@ -53,7 +53,7 @@ class BlockCholesky {
   int size() const { return n_; }
 
  private:
-  static constexpr int kRows = 16;
+  static constexpr int kRows = 16;  // kBlock + 1: whole packets
   using PaddedBlock = Eigen::Matrix<double, kRows, kBlock>;
   /// A = L L^T in place from A's lower triangle (the strict upper one zeroed); false if not positive
   /// definite.
