@@ -20,31 +20,31 @@ constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
 constexpr int kColumnRows = 16;  // BlockCholesky::kRows
 constexpr int kColumns = 15;     // BlockCholesky::kBlock
 
-/// One padded column as whole packets, from packet `First` on (the rows above are not touched); the
-/// bounds are compile-time so the packets stay in registers.
-template <int First>
+/// One padded column as whole packets, packets [First, Last) (the others are not touched); the bounds
+/// are compile-time so the packets stay in registers.
+template <int First, int Last = kColumnRows / kPacket>
 struct Column {
   static_assert(kColumnRows % kPacket == 0);
   static constexpr int kPackets = kColumnRows / kPacket;
   Packet p[kPackets];
   static Column load(const double* x) {
     Column c;
-    for (int i = First; i < kPackets; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
+    for (int i = First; i < Last; ++i) c.p[i] = Eigen::internal::ploadu<Packet>(x + i * kPacket);
     return c;
   }
   void store(double* x) const {
-    for (int i = First; i < kPackets; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
+    for (int i = First; i < Last; ++i) Eigen::internal::pstoreu(x + i * kPacket, p[i]);
   }
   /// this -= a s
   void subtract_scaled(const double* a, double s) {
     const Packet ps = Eigen::internal::pset1<Packet>(s);
-    for (int i = First; i < kPackets; ++i) {
+    for (int i = First; i < Last; ++i) {
       p[i] = Eigen::internal::psub(p[i], Eigen::internal::pmul(Eigen::internal::ploadu<Packet>(a + i * kPacket), ps));
     }
   }
   void scale(double s) {
     const Packet ps = Eigen::internal::pset1<Packet>(s);
-    for (int i = First; i < kPackets; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
+    for (int i = First; i < Last; ++i) p[i] = Eigen::internal::pmul(p[i], ps);
   }
 };
 
@@ -53,6 +53,15 @@ template <typename F>
 void for_each_column(F&& f) {
   [&]<int... J>(std::integer_sequence<int, J...>) { (f(std::integral_constant<int, J>{}), ...); }(
       std::make_integer_sequence<int, kColumns>{});
+}
+
+/// f(std::integral_constant<int, packets>) with the packets that hold `rows` leading rows.
+template <typename F>
+void with_packets(int rows, F&& f) {
+  const int packets = (rows + kPacket - 1) / kPacket;
+  [&]<int... N>(std::integer_sequence<int, N...>) {
+    ((packets == N + 1 ? (f(std::integral_constant<int, N + 1>{}), true) : false) || ...);
+  }(std::make_integer_sequence<int, kColumnRows / kPacket>{});
 }
 
 }  // namespace
@@ -86,52 +95,61 @@ bool BlockCholesky::cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal) 
   return ok;
 }
 
-void BlockCholesky::solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W) {
-  // W L^T = H by columns of W, left-looking: W_i = (H_i - sum_{k<i} W_k L_ik) / L_ii.
-  using Col = Column<0>;
+void BlockCholesky::solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W,
+                                              int rows) {
+  // W L^T = H by columns of W, left-looking: W_i = (H_i - sum_{k<i} W_k L_ik) / L_ii (its leading rows).
   double* w = W.data();
-  for (int i = 0; i < kBlock; ++i) {
-    Col ci = Col::load(w + i * kRows);
-    for (int k = 0; k < i; ++k) ci.subtract_scaled(w + k * kRows, L(i, k));
-    ci.scale(inverse_diagonal[i]);
-    ci.store(w + i * kRows);
-  }
-}
-
-void BlockCholesky::subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C,
-                                                bool lower_only) {
-  // C_j -= sum_k A_k B_jk, one column of C held in registers (from the packet of the diagonal down for
-  // a diagonal block, whose upper triangle is never read).
-  const double* a = A.data();
-  double* c = C.data();
-  if (!lower_only) {
-    using Col = Column<0>;
-    for (int j = 0; j < kBlock; ++j) {
-      Col cj = Col::load(c + j * kRows);
-      for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k));
-      cj.store(c + j * kRows);
+  with_packets(rows, [&]<int P>(std::integral_constant<int, P>) {
+    using Col = Column<0, P>;
+    for (int i = 0; i < kBlock; ++i) {
+      Col ci = Col::load(w + i * kRows);
+      for (int k = 0; k < i; ++k) ci.subtract_scaled(w + k * kRows, L(i, k));
+      ci.scale(inverse_diagonal[i]);
+      ci.store(w + i * kRows);
     }
-    return;
-  }
-  for_each_column([&]<int J>(std::integral_constant<int, J>) {
-    using Col = Column<J / kPacket>;
-    Col cj = Col::load(c + J * kRows);
-    for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(J, k));
-    cj.store(c + J * kRows);
   });
 }
 
-void BlockCholesky::analyze(int n, const std::vector<std::pair<int, int>>& pairs, const std::vector<int>& order) {
+void BlockCholesky::subtract_product_transposed(const PaddedBlock& A, int rows_a, const PaddedBlock& B, int rows_b,
+                                                PaddedBlock& C, bool lower_only) {
+  // C_j -= sum_k A_k B_jk over A's leading rows and B's leading rows j (the rest are zero), one column of C
+  // held in registers (from the packet of the diagonal down for a diagonal block, whose upper triangle is
+  // never read).
+  const double* a = A.data();
+  double* c = C.data();
+  with_packets(rows_a, [&]<int P>(std::integral_constant<int, P>) {
+    if (!lower_only) {
+      using Col = Column<0, P>;
+      for (int j = 0; j < rows_b; ++j) {
+        Col cj = Col::load(c + j * kRows);
+        for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(j, k));
+        cj.store(c + j * kRows);
+      }
+      return;
+    }
+    for_each_column([&]<int J>(std::integral_constant<int, J>) {
+      if constexpr (J / kPacket < P) {
+        if (J >= rows_b) return;
+        using Col = Column<J / kPacket, P>;
+        Col cj = Col::load(c + J * kRows);
+        for (int k = 0; k < kBlock; ++k) cj.subtract_scaled(a + k * kRows, B(J, k));
+        cj.store(c + J * kRows);
+      }
+    });
+  });
+}
+
+void BlockCholesky::analyze(int n, const std::vector<Coupling>& couplings, const std::vector<int>& order) {
   assert(static_cast<int>(order.size()) == n);
   n_ = n;
   node_ = order;
   pos_.assign(n, 0);
   for (int p = 0; p < n; ++p) pos_[order[p]] = p;
   upper_.assign(n, {});
-  for (const auto& [i, j] : pairs) {
-    assert(i != j);
-    const int p = pos_[i];
-    const int q = pos_[j];
+  for (const Coupling& c : couplings) {
+    assert(c.i != c.j);
+    const int p = pos_[c.i];
+    const int q = pos_[c.j];
     insert_sorted(upper_[std::min(p, q)], std::max(p, q));
   }
   // The elimination game: eliminating p couples every pair of its later neighbours.
@@ -152,6 +170,18 @@ void BlockCholesky::analyze(int n, const std::vector<std::pair<int, int>>& pairs
   blocks_.resize(count);
   factor_.resize(count);
   inverse_diagonal_.resize(n);
+  // The rows of L_qp that can be nonzero: those of q the couplings touch, then those its fill brings
+  // (L_rq gets the rows of L_rp), position by position, so each row's blocks are final when used.
+  rows_.assign(count, kBlock);
+  for (int p = 0; p < n; ++p) {
+    for (std::size_t a = 0; a < upper_[p].size(); ++a) rows_[row_start_[p] + a] = 0;
+  }
+  for (const Coupling& c : couplings) {
+    const int p = pos_[c.i];
+    const int q = pos_[c.j];
+    int& rows = p < q ? rows_[find(p, q)] : rows_[find(q, p)];
+    rows = std::max(rows, p < q ? c.rows_j : c.rows_i);
+  }
   updates_.clear();
   update_start_.assign(n + 1, 0);
   for (int p = 0; p < n; ++p) {
@@ -161,6 +191,7 @@ void BlockCholesky::analyze(int n, const std::vector<std::pair<int, int>>& pairs
     for (int a = 0; a < m; ++a) {
       for (int b = a; b < m; ++b) {
         const int target = a == b ? diag_index_[nb[a]] : find(nb[a], nb[b]);
+        if (a != b) rows_[target] = std::max(rows_[target], rows_[base + b]);
         updates_.insert(updates_.end(), {base + a, base + b, target});
       }
     }
@@ -226,10 +257,11 @@ bool BlockCholesky::factorize(const std::vector<Vector>& damping) {
     const PaddedBlock& L = factor_[diag_index_[p]];
     const int begin = row_start_[p];
     const int end = begin + static_cast<int>(upper_[p].size());
-    for (int k = begin; k < end; ++k) solve_transposed_in_place(L, inverse_diagonal_[p], factor_[k]);
+    for (int k = begin; k < end; ++k) solve_transposed_in_place(L, inverse_diagonal_[p], factor_[k], rows_[k]);
     for (int u = update_start_[p]; u < update_start_[p + 1]; u += 3) {
-      subtract_product_transposed(factor_[updates_[u + 1]], factor_[updates_[u]], factor_[updates_[u + 2]],
-                                  updates_[u] == updates_[u + 1]);
+      const int qp = updates_[u];
+      const int rp = updates_[u + 1];
+      subtract_product_transposed(factor_[rp], rows_[rp], factor_[qp], rows_[qp], factor_[updates_[u + 2]], qp == rp);
     }
   }
   return true;

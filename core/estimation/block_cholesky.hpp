@@ -15,7 +15,6 @@
 // their time packing and dispatching (a lazy coefficient product was slower still). solve() the two
 // triangular sweeps. The assembled matrix stays untouched, so a damped retry factors it again.
 
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,9 +27,17 @@ class BlockCholesky {
   using Block = Eigen::Matrix<double, kBlock, kBlock>;
   using Vector = Eigen::Matrix<double, kBlock, 1>;
 
-  /// n block rows; `pairs` the coupled (i, j), i != j, in any order and with repeats; `order` a
-  /// permutation of 0..n-1, the elimination order.
-  void analyze(int n, const std::vector<std::pair<int, int>>& pairs, const std::vector<int>& order);
+  /// Nodes i != j coupled in their leading rows_i and rows_j tangent components (the rest of their block
+  /// of H is zero; a factor on poses alone couples 6 of 15).
+  struct Coupling {
+    int i;
+    int j;
+    int rows_i = kBlock;
+    int rows_j = kBlock;
+  };
+  /// n block rows; the couplings in any order and with repeats; `order` a permutation of 0..n-1, the
+  /// elimination order.
+  void analyze(int n, const std::vector<Coupling>& couplings, const std::vector<int>& order);
 
   /// Zeroes the assembled matrix (keeps the pattern).
   void set_zero();
@@ -58,11 +65,13 @@ class BlockCholesky {
   /// A = L L^T in place from A's lower triangle (the strict upper one zeroed); false if not positive
   /// definite.
   static bool cholesky_in_place(PaddedBlock& A, Vector& inverse_diagonal);
-  /// W <- W L^-T.
-  static void solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W);
-  /// C -= A B^T (over the 15 columns); only C's lower triangle (whole packets of it) if lower_only.
-  static void subtract_product_transposed(const PaddedBlock& A, const PaddedBlock& B, PaddedBlock& C,
-                                          bool lower_only);
+  /// W <- W L^-T on W's leading `rows` (the others zero).
+  static void solve_transposed_in_place(const PaddedBlock& L, const Vector& inverse_diagonal, PaddedBlock& W,
+                                        int rows);
+  /// C -= A B^T (over the 15 columns), A and B zero below their leading rows_a and rows_b; only C's lower
+  /// triangle (whole packets of it) if lower_only.
+  static void subtract_product_transposed(const PaddedBlock& A, int rows_a, const PaddedBlock& B, int rows_b,
+                                          PaddedBlock& C, bool lower_only);
 
   /// Index in blocks_ of the stored block of positions (p, q), p < q (must exist).
   int find(int p, int q) const;
@@ -79,6 +88,7 @@ class BlockCholesky {
   using Padded = Eigen::Matrix<double, kRows, 1>;
   std::vector<PaddedBlock> factor_;
   std::vector<Vector> inverse_diagonal_;  // 1 / L_pp(i, i) per position
+  std::vector<int> rows_;                 // per block of factor_: its leading rows that can be nonzero
   // For each position p, the targets of H_rq -= L_rp L_qp^T for the pairs (a <= b) of upper_[p]:
   // triples (index of L_qp, index of L_rp, target index) flattened, and where each position's begin.
   std::vector<int> updates_;

@@ -32,7 +32,7 @@ void ImuFactor::refresh() {
   sqrt_info_transposed_ = sqrt_info_.transpose();
 }
 
-bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool ImuFactor::evaluate_tangent(double const* const* parameters, double* residuals, TangentJacobian* Wt) const {
   const Matrix3d R_i = pose_rotation(parameters[0]);
   const Vector3d p_i = pose_translation(parameters[0]);
   const Eigen::Map<const Vector3d> v_i(parameters[1]);
@@ -53,7 +53,7 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, dou
   Eigen::Matrix<double, 9, 1> r;
   r << r_R, u_v - pre_->corrected_delta_v(bias), u_p - pre_->corrected_delta_p(bias);
   Eigen::Map<Eigen::Matrix<double, 9, 1>>{residuals} = sqrt_info_ * r;
-  if (jacobians == nullptr) return true;
+  if (Wt == nullptr) return true;
 
   const Matrix3d Jr_inv = right_jacobian_inverse_so3(r_R);
   const Matrix3d R_iT = R_i.transpose();
@@ -75,8 +75,14 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, dou
   J.block<3, 3>(6, 18) = R_iT;
   J.block<3, 3>(3, 21) = R_iT;
   const Eigen::Matrix<double, 24, 9> Jt = J.transpose();
-  Eigen::Matrix<double, 24, 9> Wt;  // (sqrt_info J)^T
-  Wt.noalias() = Jt.lazyProduct(sqrt_info_transposed_);
+  Wt->noalias() = Jt.lazyProduct(sqrt_info_transposed_);
+  return true;
+}
+
+bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  if (jacobians == nullptr) return evaluate_tangent(parameters, residuals, nullptr);
+  TangentJacobian Wt;
+  evaluate_tangent(parameters, residuals, &Wt);
   const auto pose = [&](int col, int block) {
     pose_jacobian_to_ambient<9>(parameters[block], Eigen::Matrix<double, 9, 6>(Wt.middleRows<6>(col).transpose()),
                                 jacobians[block]);

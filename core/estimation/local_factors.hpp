@@ -46,6 +46,11 @@ class ImuFactor final : public ceres::SizedCostFunction<9, 7, 3, 6, 7, 3> {
   ImuFactor(const ImuPreintegration* preintegration, double gravity);
   void refresh();
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  /// (sqrt_info J)^T with J the tangent Jacobian on [dphi_i, dp_i, v_i, b_i, dphi_j, dp_j, v_j] (24 x 9,
+  /// one column per residual): what Evaluate's ambient Jacobians carry (they are it times MinusJacobian),
+  /// for the dedicated solve, which would only multiply them back by PlusJacobian.
+  using TangentJacobian = Eigen::Matrix<double, 24, 9>;
+  bool evaluate_tangent(double const* const* parameters, double* residuals, TangentJacobian* Wt) const;
 
  private:
   const ImuPreintegration* pre_;

@@ -44,13 +44,13 @@ constexpr int kMaxConsecutiveInvalidSteps = 5;
 void LocalSmoother::analyze_window() {
   const int n = num_nodes();
   for (int k = 0; k < n; ++k) nodes_[k]->index = k;
-  std::vector<std::pair<int, int>> pairs;
+  std::vector<BlockCholesky::Coupling> couplings;
   std::vector<char> separator(n, 0);
-  for (int k = 0; k + 1 < n; ++k) pairs.emplace_back(k, k + 1);
+  for (int k = 0; k + 1 < n; ++k) couplings.push_back({k, k + 1});
   for (const MeasurementFactor& m : measurement_factors_) {
     separator[m.a->index] = 1;
     if (m.b == nullptr) continue;
-    pairs.emplace_back(m.a->index, m.b->index);
+    couplings.push_back({m.a->index, m.b->index, kPoseTangentSize, kPoseTangentSize});
     separator[m.b->index] = 1;
   }
   prior_layout_.clear();
@@ -69,7 +69,9 @@ void LocalSmoother::analyze_window() {
     }
     for (std::size_t a = 0; a < prior_layout_.size(); ++a) {
       for (std::size_t b = a + 1; b < prior_layout_.size(); ++b) {
-        if (prior_layout_[a].node != prior_layout_[b].node) pairs.emplace_back(prior_layout_[a].node, prior_layout_[b].node);
+        const PriorBlock& pa = prior_layout_[a];
+        const PriorBlock& pb = prior_layout_[b];
+        if (pa.node != pb.node) couplings.push_back({pa.node, pb.node, pa.offset + pa.tangent, pb.offset + pb.tangent});
       }
     }
   }
@@ -83,7 +85,7 @@ void LocalSmoother::analyze_window() {
   for (int k = 0; k < n; ++k) {
     if (separator[k] != 0) order.push_back(k);
   }
-  normal_.analyze(n, pairs, order);
+  normal_.analyze(n, couplings, order);
 }
 
 double LocalSmoother::evaluate(bool with_jacobians, double* gradient_max_norm) {
@@ -102,32 +104,15 @@ double LocalSmoother::evaluate(bool with_jacobians, double* gradient_max_norm) {
     const Link& link = *a.next;
     assert(link.to == &b);
     {
+      // The IMU factor's tangent Jacobian (its Evaluate's ambient ones times PlusJacobian), transposed on
+      // [node k | pose and velocity of node k + 1] (24 x 9), so J^T J is a product of whole packets (Eigen's
+      // general product on these shapes spent most of its time packing).
       const double* params[5] = {a.pose, a.vel, a.bias, b.pose, b.vel};
       Eigen::Matrix<double, 9, 1> r;
-      Eigen::Matrix<double, 9, 7, Eigen::RowMajor> J0;
-      Eigen::Matrix<double, 9, 3, Eigen::RowMajor> J1;
-      Eigen::Matrix<double, 9, 6, Eigen::RowMajor> J2;
-      Eigen::Matrix<double, 9, 7, Eigen::RowMajor> J3;
-      Eigen::Matrix<double, 9, 3, Eigen::RowMajor> J4;
-      double* jac[5] = {J0.data(), J1.data(), J2.data(), J3.data(), J4.data()};
-      link.factor->Evaluate(params, r.data(), with_jacobians ? jac : nullptr);
+      ImuFactor::TangentJacobian Jt;
+      link.factor->evaluate_tangent(params, r.data(), with_jacobians ? &Jt : nullptr);
       cost += 0.5 * r.squaredNorm();
       if (with_jacobians) {
-        // J^T on [node k | pose and velocity of node k + 1] (24 x 9, one column per residual; the
-        // row-major ambient Jacobians are their own transposes), so J^T J is a product of whole packets
-        // (Eigen's general product on these shapes spent most of its time packing).
-        using Transposed = Eigen::Matrix<double, 24, 9>;
-        Transposed Jt;
-        const auto pose_rows = [&](const double* ambient, const PosePlusJacobian& P, int row) {
-          const Eigen::Map<const Eigen::Matrix<double, 7, 9>> At(ambient);
-          Jt.middleRows<3>(row).noalias() = P.topLeftCorner<4, 3>().transpose() * At.topRows<4>();
-          Jt.middleRows<3>(row + 3) = At.bottomRows<3>();
-        };
-        pose_rows(J0.data(), plus_jacobians_[k], 0);
-        Jt.middleRows<3>(kVelOffset) = Eigen::Map<const Eigen::Matrix<double, 3, 9>>(J1.data());
-        Jt.middleRows<6>(kBiasOffset) = Eigen::Map<const Eigen::Matrix<double, 6, 9>>(J2.data());
-        pose_rows(J3.data(), plus_jacobians_[k + 1], kNodeTangent);
-        Jt.bottomRows<3>() = Eigen::Map<const Eigen::Matrix<double, 3, 9>>(J4.data());
         Eigen::Matrix<double, 24, 24> H;
         H.noalias() = Jt.lazyProduct(Jt.transpose());
         const Eigen::Matrix<double, 24, 1> g = Jt.lazyProduct(r);
