@@ -268,42 +268,52 @@ bool BlockCholesky::factorize(const std::vector<Vector>& damping) {
 }
 
 void BlockCholesky::solve(std::vector<Vector>& b) const {
+  // By whole padded columns: L's strict upper triangle and padding row are zero, so a column's update
+  // leaves the rows above its diagonal as they are (the diagonal entry itself is set after).
   // L y = b, first position first: y_p = L_pp^-1 b_p, then b_q -= L_qp y_p.
   for (int p = 0; p < n_; ++p) {
     Vector& bp = b[node_[p]];
     const PaddedBlock& L = factor_[diag_index_[p]];
     const Vector& inv = inverse_diagonal_[p];
+    Padded y;
+    y.head<kBlock>() = bp;
+    y[kBlock] = 0.0;
     for (int j = 0; j < kBlock; ++j) {
-      const double y = bp[j] * inv[j];
-      bp[j] = y;
-      for (int i = j + 1; i < kBlock; ++i) bp[i] -= L(i, j) * y;
+      const double yj = y[j] * inv[j];
+      y -= L.col(j) * yj;
+      y[j] = yj;
     }
+    bp = y.head<kBlock>();
     const std::vector<int>& nb = upper_[p];
     for (std::size_t a = 0; a < nb.size(); ++a) {
       Padded acc = Padded::Zero();
       const PaddedBlock& W = factor_[row_start_[p] + a];
-      for (int k = 0; k < kBlock; ++k) acc += W.col(k) * bp[k];
+      for (int k = 0; k < kBlock; ++k) acc += W.col(k) * y[k];
       b[node_[nb[a]]] -= acc.head<kBlock>();
     }
   }
   // L^T x = y, last position first: x_p = L_pp^-T (y_p - sum_q L_qp^T x_q).
   for (int p = n_ - 1; p >= 0; --p) {
     Vector& bp = b[node_[p]];
+    Padded x;
+    x.head<kBlock>() = bp;
+    x[kBlock] = 0.0;
     const std::vector<int>& nb = upper_[p];
     for (std::size_t a = 0; a < nb.size(); ++a) {
-      Padded x;
-      x.head<kBlock>() = b[node_[nb[a]]];
-      x[kBlock] = 0.0;
+      Padded xq;
+      xq.head<kBlock>() = b[node_[nb[a]]];
+      xq[kBlock] = 0.0;
       const PaddedBlock& W = factor_[row_start_[p] + a];
-      for (int k = 0; k < kBlock; ++k) bp[k] -= W.col(k).dot(x);
+      for (int k = 0; k < kBlock; ++k) x[k] -= W.col(k).dot(xq);
     }
     const PaddedBlock& L = factor_[diag_index_[p]];
     const Vector& inv = inverse_diagonal_[p];
     for (int j = kBlock - 1; j >= 0; --j) {
-      double s = bp[j];
-      for (int i = j + 1; i < kBlock; ++i) s -= L(i, j) * bp[i];
-      bp[j] = s * inv[j];
+      const double rhs = x[j];
+      x[j] = 0.0;  // the rows at and above j do not take part in column j's dot
+      x[j] = (rhs - L.col(j).dot(x)) * inv[j];
     }
+    bp = x.head<kBlock>();
   }
 }
 

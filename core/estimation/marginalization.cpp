@@ -120,30 +120,53 @@ std::unique_ptr<LinearPrior> marginalize(const ceres::Problem& problem,
 
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  // Per factor, its blocks' Jacobians side by side (J_f, m x the sum of their tangents), so J_f^T J_f and
+  // J_f^T r are one product each, scattered into H and g by block.
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J;
+  std::vector<double*> jac;
+  std::vector<int> column;  // the block's first column in J_f, -1 if constant
+  Eigen::MatrixXd Jf;
+  Eigen::MatrixXd Hf;
+  Eigen::VectorXd gf;
+  Eigen::VectorXd r;
   for (std::size_t f = 0; f < factors.size(); ++f) {
     const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(factors[f]);
     const int m = cost->num_residuals();
     const std::vector<double*>& blocks = factor_blocks[f];
-    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(blocks.size());
-    std::vector<double*> jac(blocks.size(), nullptr);
+    J.resize(blocks.size());
+    jac.assign(blocks.size(), nullptr);
+    column.assign(blocks.size(), -1);
+    int cols = 0;
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const int i = index[blocks[b]];
       const int t = offset[i + 1] - offset[i];
       if (t == 0) continue;
       J[b].resize(m, t);
       jac[b] = J[b].data();
+      column[b] = cols;
+      cols += t;
     }
-    Eigen::VectorXd r(m);
+    r.resize(m);
     double c = 0.0;
     problem.EvaluateResidualBlock(factors[f], true, &c, r.data(), jac.data());
+    Jf.resize(m, cols);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      if (jac[b] != nullptr) Jf.middleCols(column[b], J[b].cols()) = J[b];
+    }
+    Hf.resize(cols, cols);
+    Hf.noalias() = Jf.transpose() * Jf;
+    gf.resize(cols);
+    gf.noalias() = Jf.transpose() * r;
     for (std::size_t a = 0; a < blocks.size(); ++a) {
       if (jac[a] == nullptr) continue;
       const int ia = offset[index[blocks[a]]];
-      g.segment(ia, J[a].cols()).noalias() += J[a].transpose() * r;
+      const int ta = static_cast<int>(J[a].cols());
+      g.segment(ia, ta) += gf.segment(column[a], ta);
       for (std::size_t b = 0; b < blocks.size(); ++b) {
         if (jac[b] == nullptr) continue;
         const int ib = offset[index[blocks[b]]];
-        H.block(ia, ib, J[a].cols(), J[b].cols()).noalias() += J[a].transpose() * J[b];
+        const int tb = static_cast<int>(J[b].cols());
+        H.block(ia, ib, ta, tb) += Hf.block(column[a], column[b], ta, tb);
       }
     }
   }
