@@ -125,11 +125,7 @@ void MockRobot::apply(const BaseReference& reference) {
   }
 }
 
-MockRobot::TruthInO MockRobot::truth_in_O() const {
-  const BodyState& s = base_.state();
-  const geometry::RigidTransform& X_BO = vio_.X_BO();
-  return {t_, X_BO.inverse() * X_BI(), X_BO.rotation().transpose() * s.v_BI_B};
-}
+MockRobot::TruthInO MockRobot::truth_in_O() const { return {t_, X_OI(), v_OI_O()}; }
 
 MockRobot::TruthInO MockRobot::truth_at(TimeNs t_ns) const {
   if (t_ns >= t_) return truth_in_O();

@@ -61,6 +61,8 @@ class MockRobot final : public RobotInterface {
   geometry::RigidTransform X_ST() const;
   const geometry::RigidTransform& X_BO() const { return vio_.X_BO(); }
   geometry::RigidTransform X_OI() const { return vio_.X_BO().inverse() * X_BI(); }
+  /// The body's velocity in the VIO frame O [m/s].
+  Eigen::Vector3d v_OI_O() const { return vio_.X_BO().rotation().transpose() * base_.state().v_BI_B; }
   const std::vector<Mark>& marks() const { return pen_.marks(); }
   const geometry::RobotExtrinsics& true_extrinsics() const { return true_extrinsics_; }
   const geometry::RobotExtrinsics& cad_extrinsics() const { return scenario_.cad_extrinsics; }

@@ -101,9 +101,9 @@ int run(const MissionOptions& o) {
       const Eigen::Vector3d f_dist = robot.disturbance_force();
       // The estimate in O against the truth in the VIO's own O, which the flight controller tracks.
       const Eigen::Vector3d odom_err_mm =
-          1e3 * (r.state.X_OI.translation() - (robot.X_BO().inverse() * robot.X_BI()).translation());
+          1e3 * (r.state.X_OI.translation() - robot.X_OI().translation());
       const Eigen::Vector3d vel_err_mm_s =
-          1e3 * (r.state.v_OI_O - robot.X_BO().rotation().transpose() * robot.base_state().v_BI_B);
+          1e3 * (r.state.v_OI_O - robot.v_OI_O());
       const Eigen::Vector3d f_cmd = robot.commanded_wrench().force;
       const auto& contacts = robot.end_effector().wheel_contacts();
       const auto wheel_speeds = robot.end_effector().wheel_speeds();

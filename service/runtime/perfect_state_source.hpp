@@ -15,9 +15,8 @@ class PerfectStateSource final : public StateSource {
     StateEstimate s;
     s.X_BO = robot_.X_BO();
     s.X_OI = robot_.X_OI();
-    const drivers::sim::BodyState& body = robot_.base_state();
-    s.v_OI_O = s.X_BO.rotation().transpose() * body.v_BI_B;
-    s.w_OI_I = body.w_BI_I;
+    s.v_OI_O = robot_.v_OI_O();
+    s.w_OI_I = robot_.base_state().w_BI_I;
     return s;
   }
 

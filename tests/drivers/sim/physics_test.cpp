@@ -63,7 +63,7 @@ TEST(MockRobotPhysics, TheControllerHoldsTheBodyWhereTheFeedbackSaysTheReference
     BaseReference ref = reference_in_building(robot, target);
     geometry::RigidTransform X_OI_est = robot.X_OI();
     X_OI_est.set_translation(X_OI_est.translation() + offset_O);
-    ref.feedback = {true, X_OI_est, robot.X_BO().rotation().transpose() * robot.base_state().v_BI_B};
+    ref.feedback = {true, X_OI_est, robot.v_OI_O()};
     robot.apply(ref);
     run(robot, 0.005);
   }
@@ -83,8 +83,7 @@ TEST(MockRobotPhysics, AFeedbackEqualToTheTruthAtItsStampChangesNothing) {
     plain.apply(reference_in_building(plain, goal));
     BaseReference ref = reference_in_building(with_feedback, goal);
     history.push_back({with_feedback.now(),
-                       {with_feedback.X_OI(),
-                        with_feedback.X_BO().rotation().transpose() * with_feedback.base_state().v_BI_B}});
+                       {with_feedback.X_OI(), with_feedback.v_OI_O()}});
     if (history.size() > 4) {
       const auto& old = history[history.size() - 5];  // 20 ms old
       ref.t_ns = old.first;
