@@ -57,23 +57,30 @@ struct TailTimer {
 };
 
 void BM_ImuPreintegrate(benchmark::State& state) {
-  ImuPreintegration pre(ImuNoiseParams{}, ImuBias{});
   const Eigen::Vector3d a(0.1, -0.2, 9.8);
   const Eigen::Vector3d w(0.01, 0.02, -0.03);
+  // A keyframe interval's worth, then start over (keeps the sample store bounded); starting over is part
+  // of the cost, as every interval starts a preintegration.
+  constexpr int kBatch = 100;
+  ImuPreintegration pre(ImuNoiseParams{}, ImuBias{});
   int n = 0;
-  // One sample is too short to time alone: the tail counters are per sample over batches of 100.
-  TailTimer tail;
-  tail.start();
   for (auto _ : state) {
     pre.integrate(a, w, 0.005);
-    if (++n == 100) {  // a keyframe interval's worth, then start over (keeps the sample store bounded)
-      state.PauseTiming();
-      tail.stop(100);
+    if (++n == kBatch) {
+      benchmark::DoNotOptimize(pre.delta_p());
       pre = ImuPreintegration(ImuNoiseParams{}, ImuBias{});
       n = 0;
-      tail.start();
-      state.ResumeTiming();
     }
+  }
+  // One sample is too short to time alone: the tail counters are per sample over batches, timed after the
+  // loop so that neither timer's clock reads (system calls here) fall inside the other's window.
+  TailTimer tail;
+  for (int batch = 0; batch < 2000; ++batch) {
+    ImuPreintegration timed(ImuNoiseParams{}, ImuBias{});
+    tail.start();
+    for (int i = 0; i < kBatch; ++i) timed.integrate(a, w, 0.005);
+    tail.stop(kBatch);
+    benchmark::DoNotOptimize(timed.delta_p());
   }
   tail.report(state, 1e9);  // ns
 }
