@@ -2,8 +2,8 @@
 
 #include <cassert>
 #include <cmath>
-#include <cstring>
 
+#include "core/estimation/imu_covariance_step.hpp"
 #include "core/geometry/so3.hpp"
 
 namespace plumbline::estimation {
@@ -15,9 +15,6 @@ namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-// Two doubles as one vector (GCC/Clang vector extension; SSE2 or NEON, or scalar code elsewhere).
-typedef double Pair __attribute__((vector_size(16)));
 
 // Below this angle the four coefficients below are their Taylor series in t^2 through t^10, whose first
 // omitted term is below 1e-18 relative there (no sine, cosine or square root). The closed forms lose
@@ -181,139 +178,21 @@ void ImuPreintegration::propagate(const Sample& smp) {
   const Vector3d c = D * a;
   const Vector3d e = K * a;
 
-  // Covariance with the rotation error on the left, by 3 x 3 blocks (0 rotation, 1 velocity,
-  // 2 position, 3 accelerometer bias, 4 gyroscope bias). The error-state transition is
-  //   F = [ I        0    0  0  D ]
-  //       [ hat(c)   I    0  D  0 ]
-  //       [ hat(e)   I dt I  K  0 ]
-  //       [ 0        0    0  I  0 ]
-  //       [ 0        0    0  0  I ]
-  // (the right-error form's Exp^T, -dR hat(Jl a) dt and -dR hat(N a) dt^2 conjugated by dR; its -Jr dt
-  // rotated by the new dR is D), and the noise input G Q G^T is var_g D D^T on the rotation block,
-  // var_a [D; K] [D; K]^T on velocity-position, var_int I on position and the random walks on the bias
-  // blocks. With Sxx = S, Sxb = X, Sbb = diag(var_ba I, var_bg I), F = [I + L, Fxb; 0, I] and
-  // Qb = diag((var_ba + var_a) I, (var_bg + var_g) I) (the white noises enter through Fxb's columns too):
-  //   X' = Z + Fxb Sbb,  Z = (I + L) X,
-  //   S' = S + V + V^T + L V^T + W + W^T + var_int I_p,  V = L S,  W = M Fxb^T,  M = Z + Fxb Qb / 2
-  // ((I + L) S (I + L)^T = S + V + V^T + L S L^T, and Z Fxb^T + Fxb Z^T + Fxb (Sbb + Qb) Fxb^T =
-  // W + W^T). S being symmetric, V^T = S L^T and W are combinations of the columns of S and M: whole
-  // 10-row columns (tests: equal to the dense right-error formula to 1e-12).
+  // The covariance (imu_covariance_step.hpp: the transition, the noise input and the kernel).
+  ImuCovarianceStepInputs step;
+  step.D = D.data();
+  step.K = K.data();
+  step.c = c;
+  step.e = e;
+  step.dt = dt;
+  step.var_ba = var_ba_;
+  step.var_bg = var_bg_;
   const double var_g = noise_.gyro_noise_density * noise_.gyro_noise_density / dt;
   const double var_a = noise_.accel_noise_density * noise_.accel_noise_density / dt;
-  const double var_int = noise_.integration_noise_density * noise_.integration_noise_density * dt;
-  const double h_rot = 0.5 * (var_bg_ + var_g);
-  const double h_acc = 0.5 * (var_ba_ + var_a);
-  // Column-major storage, 10 rows a column (the last one padding): column j of S is S + 10 j.
-  const double* S = S_.data();
-  double* X = X_.data();
-  const double* d = D.data();  // D(r, k) = d[r + 3 k]
-  const double* kk = K.data();
-  // Z = (I + L) X column by column (in registers), M = Z + Fxb Qb / 2 and X' = Z + Fxb Sbb from it.
-  alignas(16) double M[60];
-  for (int q = 0; q < 6; ++q) {
-    double* x = X + 10 * q;
-    double* m = M + 10 * q;
-    double z[9];
-    z[0] = x[0];
-    z[1] = x[1];
-    z[2] = x[2];
-    z[3] = x[3] + (c[1] * x[2] - c[2] * x[1]);
-    z[4] = x[4] + (c[2] * x[0] - c[0] * x[2]);
-    z[5] = x[5] + (c[0] * x[1] - c[1] * x[0]);
-    z[6] = x[6] + dt * x[3] + (e[1] * x[2] - e[2] * x[1]);
-    z[7] = x[7] + dt * x[4] + (e[2] * x[0] - e[0] * x[2]);
-    z[8] = x[8] + dt * x[5] + (e[0] * x[1] - e[1] * x[0]);
-    if (q < 3) {  // accelerometer bias: Fxb's column block is [0; D; K]
-      for (int r = 0; r < 3; ++r) {
-        m[r] = z[r];
-        x[r] = z[r];
-        m[3 + r] = z[3 + r] + h_acc * d[r + 3 * q];
-        x[3 + r] = z[3 + r] + var_ba_ * d[r + 3 * q];
-        m[6 + r] = z[6 + r] + h_acc * kk[r + 3 * q];
-        x[6 + r] = z[6 + r] + var_ba_ * kk[r + 3 * q];
-      }
-    } else {  // gyroscope bias: [D; 0; 0]
-      for (int r = 0; r < 3; ++r) {
-        m[r] = z[r] + h_rot * d[r + 3 * (q - 3)];
-        x[r] = z[r] + var_bg_ * d[r + 3 * (q - 3)];
-      }
-      for (int r = 3; r < 9; ++r) {
-        m[r] = z[r];
-        x[r] = z[r];
-      }
-    }
-    m[9] = 0.0;
-  }
-  // U = V^T + W by whole columns: V^T's column 3 + m is sum_k hat(c)_mk S_k (6 + m: dt S_{3+m} +
-  // sum_k hat(e)_mk S_k), its first three columns zero; W's columns are [M_g D^T, M_a D^T, M_a K^T].
-  alignas(16) double U[90];
-  alignas(16) double Vt[60];  // V^T's columns 3..8
-  const double* S0 = S;
-  const double* S1 = S + 10;
-  const double* S2 = S + 20;
-  const double* Ma0 = M;
-  const double* Ma1 = M + 10;
-  const double* Ma2 = M + 20;
-  const double* Mg0 = M + 30;
-  const double* Mg1 = M + 40;
-  const double* Mg2 = M + 50;
-  for (int r = 0; r < 10; ++r) {
-    Vt[r] = c[1] * S2[r] - c[2] * S1[r];
-    Vt[10 + r] = c[2] * S0[r] - c[0] * S2[r];
-    Vt[20 + r] = c[0] * S1[r] - c[1] * S0[r];
-    Vt[30 + r] = dt * S[30 + r] + (e[1] * S2[r] - e[2] * S1[r]);
-    Vt[40 + r] = dt * S[40 + r] + (e[2] * S0[r] - e[0] * S2[r]);
-    Vt[50 + r] = dt * S[50 + r] + (e[0] * S1[r] - e[1] * S0[r]);
-  }
-  // L V^T (symmetric) lives in rows 3..8 of columns 3..8 (L's first block row and V^T's first three
-  // columns are zero); half of it joins U there, so that S' = S + (U + U^T) + var_int I_p, element by
-  // element the same sum for (i, j) and (j, i): exactly symmetric as S is.
-  const double hdt = 0.5 * dt;
-  const Vector3d hc = 0.5 * c;
-  const Vector3d he = 0.5 * e;
-  auto half_lvt = [&](const double* v, double* h) {  // rows 3..8 of (L V^T) / 2 for the V^T column v
-    h[0] = hc[1] * v[2] - hc[2] * v[1];
-    h[1] = hc[2] * v[0] - hc[0] * v[2];
-    h[2] = hc[0] * v[1] - hc[1] * v[0];
-    h[3] = hdt * v[3] + (he[1] * v[2] - he[2] * v[1]);
-    h[4] = hdt * v[4] + (he[2] * v[0] - he[0] * v[2]);
-    h[5] = hdt * v[5] + (he[0] * v[1] - he[1] * v[0]);
-  };
-  for (int j = 0; j < 3; ++j) {
-    const double dj0 = d[j];
-    const double dj1 = d[j + 3];
-    const double dj2 = d[j + 6];
-    const double kj0 = kk[j];
-    const double kj1 = kk[j + 3];
-    const double kj2 = kk[j + 6];
-    double hv[10] = {};
-    double hp[10] = {};
-    half_lvt(Vt + 10 * j, hv + 3);
-    half_lvt(Vt + 10 * (3 + j), hp + 3);
-    for (int r = 0; r < 10; ++r) {
-      U[10 * j + r] = dj0 * Mg0[r] + dj1 * Mg1[r] + dj2 * Mg2[r];
-      U[10 * (3 + j) + r] = (Vt[10 * j + r] + hv[r]) + (dj0 * Ma0[r] + dj1 * Ma1[r] + dj2 * Ma2[r]);
-      U[10 * (6 + j) + r] = (Vt[10 * (3 + j) + r] + hp[r]) + (kj0 * Ma0[r] + kj1 * Ma1[r] + kj2 * Ma2[r]);
-    }
-  }
-  // By pairs of rows (U^T's pair gathered from a row of U), stored as whole pairs: S is read back by
-  // pairs in the next step.
-  double* Sw = S_.data();
-  for (int j = 0; j < 9; ++j) {
-    double* sj = Sw + 10 * j;
-    const double* uj = U + 10 * j;
-    for (int i = 0; i < 8; i += 2) {
-      Pair s;
-      Pair u;
-      std::memcpy(&s, sj + i, sizeof(Pair));
-      std::memcpy(&u, uj + i, sizeof(Pair));
-      const Pair ut = {U[j + 10 * i], U[j + 10 * (i + 1)]};
-      s += u + ut;
-      std::memcpy(sj + i, &s, sizeof(Pair));
-    }
-    sj[8] += uj[8] + U[j + 80];
-  }
-  for (int i = 6; i < 9; ++i) Sw[i + 10 * i] += var_int;
+  step.h_rot = 0.5 * (var_bg_ + var_g);
+  step.h_acc = 0.5 * (var_ba_ + var_a);
+  step.var_int = noise_.integration_noise_density * noise_.integration_noise_density * dt;
+  imu_covariance_step(step, S_.data(), X_.data());
   var_ba_ += noise_.accel_bias_random_walk * noise_.accel_bias_random_walk * dt;
   var_bg_ += noise_.gyro_bias_random_walk * noise_.gyro_bias_random_walk * dt;
 

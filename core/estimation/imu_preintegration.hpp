@@ -36,6 +36,7 @@
 #include <Eigen/Core>
 
 #include "core/estimation/estimator_params.hpp"
+#include "core/estimation/imu_covariance_step.hpp"
 
 namespace plumbline::estimation {
 
@@ -122,12 +123,12 @@ class ImuPreintegration {
   Eigen::Matrix3d dR_dbg_left_ = Eigen::Matrix3d::Zero();  // dR dR_dbg: the rotation Jacobian on the left
   // The covariance with the rotation error on the left: S_ the increments' 9 x 9 block (rotation, velocity,
   // position; both triangles), X_ their cross covariance with [accelerometer, gyroscope] bias; the bias
-  // blocks are var_ba_ I and var_bg_ I and uncorrelated exactly. Both padded to 10 rows (the last one
-  // zero) so their columns are whole 2-wide packets.
-  using Matrix10x9 = Eigen::Matrix<double, 10, 9>;
-  using Matrix10x6 = Eigen::Matrix<double, 10, 6>;
-  Matrix10x9 S_;
-  Matrix10x6 X_;
+  // blocks are var_ba_ I and var_bg_ I and uncorrelated exactly. Both padded to kImuCovarianceStride rows
+  // (the rest zero) so their columns are whole packets (imu_covariance_step.hpp).
+  using MatrixS = Eigen::Matrix<double, kImuCovarianceStride, 9>;
+  using MatrixX = Eigen::Matrix<double, kImuCovarianceStride, 6>;
+  MatrixS S_;
+  MatrixX X_;
   double var_ba_ = 0.0;
   double var_bg_ = 0.0;
   void reset_state();  // the empty interval: identity increments, zero Jacobians and covariance
