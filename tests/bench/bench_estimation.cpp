@@ -86,6 +86,35 @@ void BM_ImuPreintegrate(benchmark::State& state) {
 }
 BENCHMARK(BM_ImuPreintegrate);
 
+// The machine's own tail, for reading the others' `cpu_p99`: a fixed batch of arithmetic (16 independent
+// multiply-adds a round, in registers, no memory traffic, no branch that depends on data) about as long as
+// the preintegration's 100-sample batch, timed the same way. Whatever its p99 exceeds its median by is
+// the machine's (a core slowed for a while on a shared host), not any code's.
+void BM_TailReference(benchmark::State& state) {
+  auto batch = [](double seed) {
+    double a[16];
+    for (int k = 0; k < 16; ++k) a[k] = seed + k;
+    for (int i = 0; i < 3300; ++i) {
+      for (int k = 0; k < 16; ++k) a[k] = a[k] * 0.9999999 + 0.5;
+    }
+    double sum = 0.0;
+    for (int k = 0; k < 16; ++k) sum += a[k];
+    return sum;
+  };
+  double seed = 1.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(seed = batch(seed) * 1e-9);
+  }
+  TailTimer tail;
+  for (int b = 0; b < 2000; ++b) {
+    tail.start();
+    benchmark::DoNotOptimize(seed = batch(seed) * 1e-9);
+    tail.stop();
+  }
+  tail.report(state, 1e6);  // us
+}
+BENCHMARK(BM_TailReference)->Unit(benchmark::kMicrosecond);
+
 const plumbline::testing::SyntheticFlight& bench_flight() {
   static const plumbline::testing::SyntheticFlight flight = [] {
     plumbline::testing::StreamParams streams;
