@@ -24,9 +24,17 @@ DdsRobotHost::DdsRobotHost(DdsHostParams params, RobotInterface& robot)
                        32),
       pen_state_out_(domain_.participant(), &plumbline_msg_PenState_desc, topics::kPenState, QosKind::kSensor, 32),
       heartbeat_out_(domain_.participant(), &plumbline_msg_Heartbeat_desc, topics::kRobotHeartbeat,
-                     QosKind::kHeartbeat) {}
+                     QosKind::kHeartbeat) {
+  receive_threads_ = make_threads_realtime("recv", params_.receive_realtime_priority);
+}
 
 void DdsRobotHost::pump() {
+  receive();
+  collect();
+  publish();
+}
+
+void DdsRobotHost::receive() {
   base_in_.take([&](const plumbline_msg_BaseReference& m) {
     robot_.apply(from_msg(m));
     ++commands_received_;
@@ -40,8 +48,14 @@ void DdsRobotHost::pump() {
     ++commands_received_;
   });
   heartbeat_in_.take([&](const plumbline_msg_Heartbeat&) { last_heartbeat_heard_ = std::chrono::steady_clock::now(); });
+}
 
+const SensorBatch& DdsRobotHost::collect() {
   robot_.take_samples(batch_);
+  return batch_;
+}
+
+void DdsRobotHost::publish() {
   for (const ImuSample& s : batch_.imu) imu_out_.write(to_msg(s));
   for (const VioSample& s : batch_.vio) vio_out_.write(to_msg(s));
   for (const PrismSample& s : batch_.prism) prism_out_.write(to_msg(s));

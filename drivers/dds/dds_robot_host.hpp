@@ -10,6 +10,7 @@
 
 #include "drivers/dds/dds_endpoints.hpp"
 #include "drivers/dds/message_codec.hpp"
+#include "drivers/realtime/realtime_priority.hpp"
 #include "drivers/robot_interface.hpp"
 
 namespace plumbline::drivers::dds {
@@ -19,18 +20,28 @@ struct DdsHostParams {
   std::string config_file = "deploy/cyclonedds.xml";
   std::string name = "plumbline-mock-robot";
   std::chrono::milliseconds link_timeout{1000};
+  /// SCHED_FIFO priority of Cyclone's receive threads in this process (0: as Cyclone starts them).
+  int receive_realtime_priority = 0;
 };
 
 class DdsRobotHost {
  public:
   DdsRobotHost(DdsHostParams params, RobotInterface& robot);
 
-  /// Commands in, samples and heartbeat out. Call once per robot step.
+  /// Commands in, samples and heartbeat out. Call once per robot step: receive(), collect(), publish().
   void pump();
+  /// The service's newest commands applied to the robot, its heartbeats heard.
+  void receive();
+  /// Takes the samples the robot produced in its last step (published by publish()).
+  const SensorBatch& collect();
+  /// Publishes the collected samples and, every 100 ms, the robot's heartbeat.
+  void publish();
 
   bool service_alive() const;
   /// Commands received so far (for logs and tests).
   std::uint64_t commands_received() const { return commands_received_; }
+  /// What became of receive_realtime_priority (for the caller's log).
+  const ThreadsMadeRealtime& receive_threads() const { return receive_threads_; }
 
  private:
   DdsHostParams params_;
@@ -49,6 +60,7 @@ class DdsRobotHost {
   Writer<plumbline_msg_PenState> pen_state_out_;
   Writer<plumbline_msg_Heartbeat> heartbeat_out_;
   SensorBatch batch_;
+  ThreadsMadeRealtime receive_threads_;
   std::uint64_t commands_received_ = 0;
   std::uint32_t heartbeat_count_ = 0;
   std::chrono::steady_clock::time_point last_heartbeat_sent_{};

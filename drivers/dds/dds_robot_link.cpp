@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "drivers/dds/topics.hpp"
+#include "drivers/realtime/hybrid_wait.hpp"
 
 namespace plumbline::drivers::dds {
 
@@ -26,6 +27,9 @@ DdsRobotLink::DdsRobotLink(DdsLinkParams params)
   waitset_ = DdsEntity(check(dds_create_waitset(domain_.participant()), "creating a waitset"));
   imu_condition_ = DdsEntity(check(dds_create_readcondition(imu_in_.handle(), DDS_ANY_STATE), "IMU condition"));
   check(dds_waitset_attach(waitset_.get(), imu_condition_.get(), 0), "attaching the IMU condition");
+  // Cyclone started its receive threads with the domain: a sample's way from the socket to the reader
+  // must not queue behind the machine's other work (measured: it held most of the loop's jitter).
+  receive_threads_ = make_threads_realtime("recv", params_.receive_realtime_priority);
 }
 
 DdsRobotLink::~DdsRobotLink() {
@@ -48,17 +52,32 @@ void DdsRobotLink::send_heartbeat() {
   heartbeat_out_.write(msg);
 }
 
+bool DdsRobotLink::take_imu(TimeNs before) {
+  const auto at = std::chrono::steady_clock::now();
+  imu_in_.take([&](const plumbline_msg_Imu& m) {
+    pending_.imu.push_back(from_msg(m));
+    now_ns_ = std::max(now_ns_, m.t_ns);
+    imu_arrivals_.add(m.t_ns, at, 10 * params_.period_ns);
+  });
+  return now_ns_ != before;
+}
+
 void DdsRobotLink::step() {
   send_heartbeat();
   const TimeNs before = now_ns_;
   const auto deadline = std::chrono::steady_clock::now() + params_.step_timeout;
+  // The hybrid wait first: asleep until shortly before the next sample is due, then polling for it.
+  if (params_.imu_spin_margin.count() > 0) {
+    const auto expected = imu_arrivals_.expected(before + params_.period_ns);
+    if (expected && *expected < deadline) {
+      const auto give_up = std::min(*expected + params_.imu_spin_margin, deadline);
+      hybrid_poll_until(*expected, give_up, params_.imu_spin_margin, [&] { return take_imu(before); });
+    }
+  }
   // Wait until an IMU sample newer than the last one arrives (sensor time advanced), or time out.
   while (now_ns_ == before && std::chrono::steady_clock::now() < deadline) {
     dds_waitset_wait(waitset_.get(), nullptr, 0, DDS_MSECS(10));
-    imu_in_.take([&](const plumbline_msg_Imu& m) {
-      pending_.imu.push_back(from_msg(m));
-      now_ns_ = std::max(now_ns_, m.t_ns);
-    });
+    take_imu(before);
   }
   heartbeat_in_.take([&](const plumbline_msg_Heartbeat&) { last_heartbeat_heard_ = std::chrono::steady_clock::now(); });
 }

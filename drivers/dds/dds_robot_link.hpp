@@ -5,7 +5,11 @@
 //
 // step() waits (up to `step_timeout`) until the robot's IMU stream has advanced: the loop runs on sensor
 // time, so a mock robot paced at --speed F drives the service F times faster. now() is the newest IMU
-// stamp. Commands are published on apply(). Liveliness: the robot's heartbeat writer must be alive and
+// stamp. With an `imu_spin_margin`, the wait is a hybrid one (drivers/realtime/hybrid_wait.hpp): it
+// sleeps until that margin before the sample's expected arrival (ArrivalPredictor) and then polls the
+// reader, spinning, for up to twice the margin, so the control thread is running when the sample comes
+// instead of being woken by it (a wake-up costs up to a millisecond on a kernel without full
+// preemption); a sample later than that is waited for on the waitset as without a margin. Commands are published on apply(). Liveliness: the robot's heartbeat writer must be alive and
 // a heartbeat newer than `link_timeout`, else robot_alive() is false and the sequencer's failsafe takes
 // over. The link sends its own heartbeat at 10 Hz from step().
 
@@ -14,6 +18,8 @@
 
 #include "drivers/dds/dds_endpoints.hpp"
 #include "drivers/dds/message_codec.hpp"
+#include "drivers/realtime/arrival_predictor.hpp"
+#include "drivers/realtime/realtime_priority.hpp"
 #include "drivers/robot_interface.hpp"
 
 namespace plumbline::drivers::dds {
@@ -25,6 +31,10 @@ struct DdsLinkParams {
   TimeNs period_ns = 5 * kNsPerMillisecond;  ///< the IMU period (200 Hz)
   std::chrono::milliseconds step_timeout{100};
   std::chrono::milliseconds link_timeout{1000};
+  /// Spin margin of the hybrid wait for the next IMU sample (0: wait on the waitset only).
+  std::chrono::nanoseconds imu_spin_margin{0};
+  /// SCHED_FIFO priority of Cyclone's receive threads in this process (0: as Cyclone starts them).
+  int receive_realtime_priority = 0;
 };
 
 class DdsRobotLink final : public RobotInterface {
@@ -42,9 +52,13 @@ class DdsRobotLink final : public RobotInterface {
 
   /// The robot process is there: its heartbeat writer alive and heard from within link_timeout.
   bool robot_alive() const;
+  /// What became of receive_realtime_priority (for the caller's log).
+  const ThreadsMadeRealtime& receive_threads() const { return receive_threads_; }
 
  private:
   void send_heartbeat();
+  /// Takes the IMU samples that arrived; true when sensor time advanced past `before`.
+  bool take_imu(TimeNs before);
 
   DdsLinkParams params_;
   DdsDomain domain_;
@@ -62,6 +76,8 @@ class DdsRobotLink final : public RobotInterface {
   Reader<plumbline_msg_Heartbeat, 8> heartbeat_in_;
   DdsEntity waitset_;
   DdsEntity imu_condition_;
+  ThreadsMadeRealtime receive_threads_;
+  ArrivalPredictor imu_arrivals_;
   SensorBatch pending_;
   TimeNs now_ns_ = 0;
   std::uint32_t heartbeat_count_ = 0;

@@ -14,4 +14,17 @@ namespace plumbline::drivers {
 /// caller logs it and runs on at normal priority.
 std::string make_this_thread_realtime(int priority);
 
+/// What make_threads_realtime did.
+struct ThreadsMadeRealtime {
+  int threads = 0;       ///< threads of this process whose name starts with the prefix
+  std::string refused;   ///< why the system refused one (empty: every one runs SCHED_FIFO now)
+};
+
+/// Puts every thread of this process whose name (/proc/self/task/TID/comm) starts with `name_prefix` in
+/// SCHED_FIFO at `priority`: for threads a library starts and names, such as Cyclone DDS's receive
+/// threads ("recv", "recvUC", "recvMC"), which its configuration cannot make real-time (Cyclone 0.10
+/// knows only "recv" there, and a refused class fails the whole domain instead of running on). 0 leaves
+/// them as they are.
+ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int priority);
+
 }  // namespace plumbline::drivers

@@ -39,7 +39,15 @@ int main(int argc, char** argv) {
   app.add_option("--realtime-priority", o.realtime_priority,
                  "SCHED_FIFO priority of the paced loop (0: normal scheduling)")
       ->capture_default_str()->check(CLI::Range(0, 99));
+  double spin_margin_ms = 1e-6 * static_cast<double>(o.spin_margin.count());
+  app.add_option("--spin-margin-ms", spin_margin_ms,
+                 "spin margin of the IMU samples' publication: sleep until this long before, then spin (0: sleep only)")
+      ->capture_default_str()->check(CLI::Range(0.0, 2.5));
+  app.add_option("--dds-receive-priority", o.receive_realtime_priority,
+                 "SCHED_FIFO priority of Cyclone's receive threads (0: normal scheduling)")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
+  o.spin_margin = std::chrono::nanoseconds(static_cast<std::int64_t>(spin_margin_ms * 1e6 + 0.5));
   if (*seed_option) o.seed = seed;
   o.failsafe.action = on_loss == "hold" ? ServiceLossAction::kHold : ServiceLossAction::kLand;
 
@@ -50,6 +58,9 @@ int main(int argc, char** argv) {
     spdlog::info("stopped at t = {:.3f} s: {} commands received, {} marks, failsafe engaged {} times, {} lag events",
                  plumbline::to_seconds(s.sim_time_ns), s.commands_received, s.marks, s.failsafe_engagements,
                  s.lag_events);
+    spdlog::info("IMU publications (last {}): late by p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms (spin margin {} ms)",
+                 s.imu_lateness.waits, s.imu_lateness.p50_ms, s.imu_lateness.p99_ms, s.imu_lateness.max_ms,
+                 spin_margin_ms);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

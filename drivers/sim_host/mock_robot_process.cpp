@@ -11,7 +11,6 @@
 #include "drivers/dds/dds_robot_host.hpp"
 #include "drivers/sim/mock_robot.hpp"
 #include "drivers/realtime/realtime_priority.hpp"
-#include "drivers/sim_host/wall_clock_pacer.hpp"
 
 namespace plumbline::drivers::sim_host {
 namespace {
@@ -45,8 +44,17 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
   dds::DdsHostParams host_params;
   host_params.domain_id = static_cast<dds_domainid_t>(options.domain_id);
   host_params.config_file = options.dds_config;
+  host_params.receive_realtime_priority = options.receive_realtime_priority;
   dds::DdsRobotHost host(host_params, failsafe);
   MarksLog marks_log(options.marks_file);
+  if (options.receive_realtime_priority > 0) {
+    const ThreadsMadeRealtime& r = host.receive_threads();
+    if (r.refused.empty()) {
+      spdlog::info("{} DDS receive threads at real-time priority {} (SCHED_FIFO)", r.threads, options.receive_realtime_priority);
+    } else {
+      spdlog::warn("DDS receive threads at normal priority: {}", r.refused);
+    }
+  }
 
   spdlog::info("mock robot '{}' (seed {}) on DDS domain {} at {}x real time; on service loss: {}", scenario.name,
                scenario.seed, options.domain_id, options.speed, service_loss_action_name(options.failsafe.action));
@@ -59,7 +67,7 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
       spdlog::warn("paced loop at normal priority: {}", refused);
     }
   }
-  WallClockPacer pacer(options.speed);
+  WallClockPacer pacer(options.speed, std::chrono::milliseconds(250), options.spin_margin);
   pacer.start(robot.now());
   const TimeNs end = options.max_time > 0.0 ? robot.now() + from_seconds(options.max_time) : -1;
   bool service_was_alive = false;
@@ -69,7 +77,7 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
     failsafe.step();
     // Commands and heartbeats first: after this process was descheduled for a while, the heartbeats
     // that arrived meanwhile count before the service is judged gone.
-    host.pump();
+    host.receive();
     const bool service_alive = host.service_alive();
     failsafe.update(service_alive);
 
@@ -83,8 +91,11 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
       last_failsafe = failsafe.state();
     }
     for (; marks_logged < robot.marks().size(); ++marks_logged) marks_log.append(robot.marks()[marks_logged]);
+    // The step's samples go out at the wall instant of their sensor time; the IMU's precisely.
+    const bool imu_due = !host.collect().imu.empty();
     const std::uint64_t lags = pacer.lag_events();
-    pacer.wait_until(robot.now());
+    pacer.wait_until(robot.now(), imu_due);
+    host.publish();
     if (pacer.lag_events() != lags) {
       spdlog::warn("t = {:.3f} s: {:.0f} ms behind the wall clock (a loaded machine): re-anchored",
                    to_seconds(robot.now()), 1e3 * pacer.last_lag_seconds());
@@ -97,6 +108,7 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
   stats.lag_events = pacer.lag_events();
   stats.failsafe_engagements = failsafe.engagements();
   stats.marks = robot.marks().size();
+  stats.imu_lateness = pacer.lateness();
   return stats;
 }
 

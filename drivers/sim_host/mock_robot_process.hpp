@@ -2,17 +2,22 @@
 // The mock robot as its own process (plumbline-mock-robot, SPEC 9): the scenario's MockRobot behind
 // the service-loss failsafe, served on the robot link's DDS topics by DdsRobotHost, stepped at its
 // physics rate and paced to the wall clock times `speed`. The loop:
-//   robot.step(); failsafe.update(host.service_alive()); host.pump(); pacer.wait_until(robot.now())
-// so commands apply at the next step and every sample is published as soon as it is available.
+//   robot.step(); host.receive(); failsafe.update(host.service_alive()); host.collect();
+//   pacer.wait_until(robot.now()); host.publish()
+// so commands apply at the next step and every sample is published at the wall instant of its sensor
+// time. A step that produced an IMU sample (the stream the service's control loop is paced by) waits
+// precisely: a hybrid wait with `spin_margin` (drivers/realtime/hybrid_wait.hpp).
 // Runs until `stop` becomes true (the signal handler of main.cpp), then deletes its DDS entities, so the
 // service sees the robot's writers go at once.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "drivers/sim_host/service_loss_failsafe.hpp"
+#include "drivers/sim_host/wall_clock_pacer.hpp"
 
 namespace plumbline::drivers::sim_host {
 
@@ -29,8 +34,18 @@ struct MockRobotProcessOptions {
   /// Stop after this much sensor time [s] (0: run until stopped).
   double max_time = 0.0;
   /// SCHED_FIFO priority of the paced loop, as a robot's own sensor and actuator loop would run (0:
-  /// normal scheduling; refused, it runs on normally).
-  int realtime_priority = 20;
+  /// normal scheduling; refused, it runs on normally). 30: above the service's control thread (20) and
+  /// DDS receive threads (21), which share this machine with it (a robot's I/O has its own computer):
+  /// at equal priority the service's spinning control thread held a waking robot off its core, and
+  /// the robot's publications were late by 0.4 to 0.8 ms at p99 instead of 0.02 to 0.1 ms.
+  int realtime_priority = 30;
+  /// Spin margin of the precise waits (0: sleep only). 0.3 ms: about the kernel's wake-up latency p99
+  /// on the development VM (0.2 to 0.24 ms measured for this loop under a load of 2.5; cyclictest 0.31
+  /// ms idle); it costs 0.3 ms of a core per IMU sample (6 % of a core at 200 Hz).
+  std::chrono::nanoseconds spin_margin = std::chrono::microseconds(300);
+  /// SCHED_FIFO priority of Cyclone's receive threads (0: normal), as the service's: the commands'
+  /// way from the socket to the reader does not queue behind the machine's other work.
+  int receive_realtime_priority = 21;
 };
 
 struct MockRobotProcessStats {
@@ -39,6 +54,7 @@ struct MockRobotProcessStats {
   std::uint64_t lag_events = 0;
   std::uint32_t failsafe_engagements = 0;
   std::size_t marks = 0;
+  PacerLateness imu_lateness;  ///< how late the IMU samples' publications were
 };
 
 /// Runs the loop; throws on a bad scenario, a DDS failure or an unwritable marks file.

@@ -19,6 +19,13 @@ struct RobotLinkConfig {
   std::string dds_config = "deploy/cyclonedds.xml";   ///< Cyclone configuration (loopback in the demo)
   std::chrono::milliseconds link_timeout{1000};       ///< robot silent this long: robot link lost
   std::chrono::milliseconds step_timeout{100};        ///< longest wait for the next IMU sample
+  /// The control thread sleeps until this long before the next IMU sample is expected, then polls for it
+  /// spinning (drivers/realtime/hybrid_wait.hpp); 0 waits on the DDS waitset only. 0.3 ms: the kernel's
+  /// wake-up latency p99 on the development VM (cyclictest 0.31 ms idle) for 6 to 12 % of a core.
+  std::chrono::nanoseconds imu_spin_margin{std::chrono::microseconds(300)};
+  /// SCHED_FIFO priority of Cyclone's receive threads, which hand the IMU samples to the control thread:
+  /// above the control thread's so they run while it spins (0: normal scheduling).
+  int receive_realtime_priority = 21;
 };
 
 /// What a SIGTERM or SIGINT does to a mission in the air before the service exits.

@@ -49,7 +49,22 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
   link_params.config_file = runtime_config.robot_link.dds_config;
   link_params.link_timeout = runtime_config.robot_link.link_timeout;
   link_params.step_timeout = runtime_config.robot_link.step_timeout;
+  link_params.imu_spin_margin = runtime_config.robot_link.imu_spin_margin;
+  link_params.receive_realtime_priority = runtime_config.robot_link.receive_realtime_priority;
   drivers::dds::DdsRobotLink link(link_params);
+  if (link_params.receive_realtime_priority > 0) {
+    const drivers::ThreadsMadeRealtime& r = link.receive_threads();
+    if (r.refused.empty()) {
+      spdlog::info("{} DDS receive threads at real-time priority {} (SCHED_FIFO)", r.threads,
+                   link_params.receive_realtime_priority);
+    } else {
+      spdlog::warn("DDS receive threads at normal priority: {}", r.refused);
+    }
+  }
+  spdlog::info("the control thread's wait for the IMU: {}",
+               link_params.imu_spin_margin.count() > 0
+                   ? "hybrid, spin margin " + std::to_string(1e-6 * static_cast<double>(link_params.imu_spin_margin.count())) + " ms"
+                   : std::string("on the waitset (no spin margin)"));
 
   // The estimator's solves run on their own thread; the control thread carries the newest published
   // state by the IMU and never waits for a solve.

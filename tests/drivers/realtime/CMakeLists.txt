@@ -1,0 +1,4 @@
+# The hybrid wait, the arrival predictor and the threads made real-time (drivers/realtime).
+plumbline_test(NAME drivers_realtime_tests LABEL unit
+  SOURCES hybrid_wait_test.cpp arrival_predictor_test.cpp realtime_priority_test.cpp
+  DEPS plumbline::drivers_realtime plumbline::core_common Threads::Threads)

@@ -1,0 +1,52 @@
+// Threads made real-time by name: a named thread of this process is found; priority 0 changes
+// nothing; a priority above 99 is refused with the reason.
+#include "drivers/realtime/realtime_priority.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <atomic>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+namespace plumbline::drivers {
+namespace {
+
+TEST(ThreadsMadeRealtime, FindsTheNamedThreadsOfThisProcess) {
+  std::atomic<bool> named{false}, stop{false};
+  std::thread worker([&] {
+    pthread_setname_np(pthread_self(), "plrt-test-w");
+    named = true;
+    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  while (!named) std::this_thread::yield();
+  const ThreadsMadeRealtime r = make_threads_realtime("plrt-test", 5);
+  EXPECT_EQ(r.threads, 1);
+  if (r.refused.empty()) {  // with the privilege: the thread runs SCHED_FIFO at 5 now
+    int policy = 0;
+    sched_param param{};
+    ASSERT_EQ(pthread_getschedparam(worker.native_handle(), &policy, &param), 0);
+    EXPECT_EQ(policy, SCHED_FIFO);
+    EXPECT_EQ(param.sched_priority, 5);
+  } else {
+    EXPECT_NE(r.refused.find("plrt-test-w"), std::string::npos) << r.refused;
+  }
+  stop = true;
+  worker.join();
+}
+
+TEST(ThreadsMadeRealtime, PriorityZeroChangesNothing) {
+  const ThreadsMadeRealtime r = make_threads_realtime("", 0);
+  EXPECT_EQ(r.threads, 0);
+  EXPECT_TRUE(r.refused.empty());
+}
+
+TEST(ThreadsMadeRealtime, APriorityAbove99IsRefused) {
+  const ThreadsMadeRealtime r = make_threads_realtime("", 100);
+  EXPECT_EQ(r.threads, 0);
+  EXPECT_NE(r.refused.find("above 99"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace plumbline::drivers
