@@ -36,8 +36,8 @@ struct MockRobotProcessOptions {
   /// SCHED_FIFO priority of the paced loop, as a robot's own sensor and actuator loop would run (0:
   /// normal scheduling; refused, it runs on normally). 30: above the service's control thread (20) and
   /// DDS receive threads (21), which share this machine with it (a robot's I/O has its own computer):
-  /// at equal priority the service's spinning control thread held a waking robot off its core, and
-  /// the robot's publications were late by 0.4 to 0.8 ms at p99 instead of 0.02 to 0.1 ms.
+  /// at equal priority the service's spinning control thread held a waking robot off its core (its
+  /// publications were late by up to 0.8 ms at p99; at 30, 0.002 to 0.25 ms in 8 runs).
   int realtime_priority = 30;
   /// Spin margin of the precise waits (0: sleep only). 0.3 ms: about the kernel's wake-up latency p99
   /// on the development VM (0.2 to 0.24 ms measured for this loop under a load of 2.5; cyclictest 0.31
