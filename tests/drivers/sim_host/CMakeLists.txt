@@ -1,5 +1,5 @@
 plumbline_test(NAME drivers_sim_host_tests LABEL unit
-  SOURCES service_loss_failsafe_test.cpp
+  SOURCES service_loss_failsafe_test.cpp wall_clock_pacer_test.cpp
   DEPS plumbline::drivers_sim_host)
 
 # The mock robot as a process over DDS on loopback.
