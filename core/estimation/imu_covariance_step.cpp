@@ -188,7 +188,9 @@ template <typename P>
   for (int i = 6; i < 9; ++i) S[i + kStride * i] += in.var_int;
 }
 
-void step_portable(const ImuCovarianceStepInputs& in, double* S, double* X) { covariance_step<Pair>(in, S, X); }
+void step_portable(const ImuCovarianceStepInputs& in, double* S, double* X) {
+  covariance_step<Pair>(in, S, X);
+}
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define PLUMBLINE_IMU_COVARIANCE_AVX2 1

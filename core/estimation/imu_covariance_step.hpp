@@ -20,12 +20,13 @@ namespace plumbline::estimation {
 inline constexpr int kImuCovarianceStride = 12;
 
 struct ImuCovarianceStepInputs {
-  const double* D = nullptr;  // 3 x 3 column-major: -dR Jl dt (accelerometer bias into velocity, gyro into rotation)
+  const double* D =
+      nullptr;  // 3 x 3 column-major: -dR Jl dt (accelerometer bias into velocity, gyro into rotation)
   const double* K = nullptr;  // 3 x 3 column-major: -dR N dt^2 (accelerometer bias into position)
   Eigen::Vector3d c = Eigen::Vector3d::Zero();  // D a: minus this step's velocity increment in i
   Eigen::Vector3d e = Eigen::Vector3d::Zero();  // K a: minus this step's position increment in i
   double dt = 0.0;
-  double var_ba = 0.0;   // the bias blocks before the step
+  double var_ba = 0.0;  // the bias blocks before the step
   double var_bg = 0.0;
   double h_acc = 0.0;    // (var_ba + var_a) / 2, var_a the accelerometer's white-noise variance of the step
   double h_rot = 0.0;    // (var_bg + var_g) / 2

@@ -9,8 +9,9 @@
 // sleeps until that margin before the sample's expected arrival (ArrivalPredictor) and then polls the
 // reader, spinning, for up to twice the margin, so the control thread is running when the sample comes
 // instead of being woken by it (a wake-up costs up to a millisecond on a kernel without full
-// preemption); a sample later than that is waited for on the waitset as without a margin. Commands are published on apply(). Liveliness: the robot's heartbeat writer must be alive and
-// a heartbeat newer than `link_timeout`, else robot_alive() is false and the sequencer's failsafe takes
+// preemption); a sample later than that is waited for on the waitset as without a margin.
+// Commands are published on apply(). Liveliness: the robot's heartbeat writer must be alive and a
+// heartbeat newer than `link_timeout`, else robot_alive() is false and the sequencer's failsafe takes
 // over. The link sends its own heartbeat at 10 Hz from step().
 
 #include <chrono>

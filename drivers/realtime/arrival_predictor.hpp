@@ -62,7 +62,8 @@ class ArrivalPredictor {
     std::optional<Clock::time_point> best;
     for (std::size_t i = 0; i < kRecent; ++i) {
       const Arrival& a = back(i);
-      const auto ahead = std::chrono::nanoseconds(static_cast<std::int64_t>(ratio * static_cast<double>(t_ns - a.t_ns)));
+      const auto ahead =
+          std::chrono::nanoseconds(static_cast<std::int64_t>(ratio * static_cast<double>(t_ns - a.t_ns)));
       const Clock::time_point p = a.at + std::chrono::duration_cast<Clock::duration>(ahead);
       if (!best || p < *best) best = p;
     }

@@ -22,7 +22,8 @@ void sleep_until(SteadyClock::time_point t) {
 #endif
 }
 
-SteadyClock::time_point hybrid_wait_until(SteadyClock::time_point deadline, std::chrono::nanoseconds spin_margin) {
+SteadyClock::time_point hybrid_wait_until(SteadyClock::time_point deadline,
+                                          std::chrono::nanoseconds spin_margin) {
   auto now = SteadyClock::now();
   if (now >= deadline) return now;
   if (spin_margin.count() > 0) {

@@ -33,7 +33,8 @@ void sleep_until(SteadyClock::time_point t);
 
 /// Sleeps until `deadline - spin_margin`, then spins until `deadline`. Returns the first steady-clock
 /// instant it read at or after `deadline` (never one before it). `spin_margin` <= 0 sleeps only.
-SteadyClock::time_point hybrid_wait_until(SteadyClock::time_point deadline, std::chrono::nanoseconds spin_margin);
+SteadyClock::time_point hybrid_wait_until(SteadyClock::time_point deadline,
+                                          std::chrono::nanoseconds spin_margin);
 
 /// The wait for an event expected at `expected`: sleeps until `expected - spin_margin` (the sleep also
 /// ends early never, so nothing is polled before then), then polls `ready()` between pauses until it

@@ -50,7 +50,8 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
   if (options.receive_realtime_priority > 0) {
     const ThreadsMadeRealtime& r = host.receive_threads();
     if (r.refused.empty()) {
-      spdlog::info("{} DDS receive threads at real-time priority {} (SCHED_FIFO)", r.threads, options.receive_realtime_priority);
+      spdlog::info("{} DDS receive threads at real-time priority {} (SCHED_FIFO)", r.threads,
+                   options.receive_realtime_priority);
     } else {
       spdlog::warn("DDS receive threads at normal priority: {}", r.refused);
     }

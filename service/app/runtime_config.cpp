@@ -36,13 +36,16 @@ RuntimeConfig runtime_config_from_json(const nlohmann::json& json, const std::st
     c.robot_link.dds_config = f.has("dds_config") ? relative_to(file, f.string("dds_config")) : c.robot_link.dds_config;
     c.robot_link.link_timeout = positive_ms(f, "link_timeout_s", c.robot_link.link_timeout);
     c.robot_link.step_timeout = positive_ms(f, "step_timeout_s", c.robot_link.step_timeout);
-    const double margin_ms = f.number("imu_spin_margin_ms", 1e-6 * static_cast<double>(c.robot_link.imu_spin_margin.count()));
+    const double margin_ms =
+        f.number("imu_spin_margin_ms", 1e-6 * static_cast<double>(c.robot_link.imu_spin_margin.count()));
     if (!(margin_ms >= 0.0 && margin_ms <= 2.5)) {
       f.fail("imu_spin_margin_ms", "must be in [0, 2.5] ms (0: no spinning; at most half the IMU period)");
     }
     c.robot_link.imu_spin_margin = std::chrono::nanoseconds(static_cast<long long>(margin_ms * 1e6 + 0.5));
     const double rx = f.number("receive_realtime_priority", c.robot_link.receive_realtime_priority);
-    if (!(rx >= 0.0 && rx <= 99.0) || rx != std::floor(rx)) f.fail("receive_realtime_priority", "must be an integer in [0, 99]");
+    if (!(rx >= 0.0 && rx <= 99.0) || rx != std::floor(rx)) {
+      f.fail("receive_realtime_priority", "must be an integer in [0, 99]");
+    }
     c.robot_link.receive_realtime_priority = static_cast<int>(rx);
   }
   const std::string dir_default_robot = relative_to(file, c.robot_file);

@@ -61,10 +61,12 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
       spdlog::warn("DDS receive threads at normal priority: {}", r.refused);
     }
   }
-  spdlog::info("the control thread's wait for the IMU: {}",
-               link_params.imu_spin_margin.count() > 0
-                   ? "hybrid, spin margin " + std::to_string(1e-6 * static_cast<double>(link_params.imu_spin_margin.count())) + " ms"
-                   : std::string("on the waitset (no spin margin)"));
+  if (link_params.imu_spin_margin.count() > 0) {
+    spdlog::info("the control thread's wait for the IMU: hybrid, spin margin {:.2f} ms",
+                 1e-6 * static_cast<double>(link_params.imu_spin_margin.count()));
+  } else {
+    spdlog::info("the control thread's wait for the IMU: on the waitset (no spin margin)");
+  }
 
   // The estimator's solves run on their own thread; the control thread carries the newest published
   // state by the IMU and never waits for a solve.
