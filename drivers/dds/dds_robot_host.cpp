@@ -25,7 +25,7 @@ DdsRobotHost::DdsRobotHost(DdsHostParams params, RobotInterface& robot)
       pen_state_out_(domain_.participant(), &plumbline_msg_PenState_desc, topics::kPenState, QosKind::kSensor, 32),
       heartbeat_out_(domain_.participant(), &plumbline_msg_Heartbeat_desc, topics::kRobotHeartbeat,
                      QosKind::kHeartbeat) {
-  receive_threads_ = make_threads_realtime("recv", params_.receive_realtime_priority);
+  receive_threads_ = make_threads_realtime("recv", params_.receive_realtime_priority, std::chrono::milliseconds(200));
 }
 
 void DdsRobotHost::pump() {

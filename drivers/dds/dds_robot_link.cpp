@@ -29,7 +29,7 @@ DdsRobotLink::DdsRobotLink(DdsLinkParams params)
   check(dds_waitset_attach(waitset_.get(), imu_condition_.get(), 0), "attaching the IMU condition");
   // Cyclone started its receive threads with the domain: a sample's way from the socket to the reader
   // must not queue behind the machine's other work (measured: it held most of the loop's jitter).
-  receive_threads_ = make_threads_realtime("recv", params_.receive_realtime_priority);
+  receive_threads_ = make_threads_realtime("recv", params_.receive_realtime_priority, std::chrono::milliseconds(200));
 }
 
 DdsRobotLink::~DdsRobotLink() {

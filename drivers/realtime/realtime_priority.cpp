@@ -3,6 +3,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #if defined(__linux__)
 #include <pthread.h>
@@ -26,7 +29,26 @@ std::string make_this_thread_realtime(int priority) {
 #endif
 }
 
-ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int priority) {
+namespace {
+
+#if defined(__linux__)
+/// The thread ids of this process whose name starts with `prefix`, with their names.
+std::vector<std::pair<pid_t, std::string>> threads_named(const std::string& prefix, std::error_code& error) {
+  std::vector<std::pair<pid_t, std::string>> found;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", error)) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    if (!std::getline(comm, name) || name.rfind(prefix, 0) != 0) continue;
+    found.emplace_back(static_cast<pid_t>(std::stol(task.path().filename().string())), name);
+  }
+  return found;
+}
+#endif
+
+}  // namespace
+
+ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int priority,
+                                          std::chrono::milliseconds wait_for_names) {
   ThreadsMadeRealtime result;
   if (priority <= 0) return result;
   if (priority > 99) {
@@ -35,20 +57,29 @@ ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int pr
   }
 #if defined(__linux__)
   std::error_code error;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", error)) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    if (!std::getline(comm, name) || name.rfind(name_prefix, 0) != 0) continue;
+  auto found = threads_named(name_prefix, error);
+  const auto give_up = std::chrono::steady_clock::now() + wait_for_names;
+  std::size_t previous = 0;
+  while (!error && (found.empty() || found.size() != previous) && std::chrono::steady_clock::now() < give_up) {
+    previous = found.size();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    found = threads_named(name_prefix, error);
+  }
+  if (error) {
+    result.refused = "cannot list this process's threads: " + error.message();
+    return result;
+  }
+  for (const auto& [tid, name] : found) {
     ++result.threads;
     sched_param param{};
     param.sched_priority = priority;
-    const auto tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
     if (::sched_setscheduler(tid, SCHED_FIFO, &param) != 0 && result.refused.empty()) {
       result.refused = "SCHED_FIFO refused for thread " + name + ": " + std::strerror(errno);
     }
   }
-  if (error) result.refused = "cannot list this process's threads: " + error.message();
+  if (found.empty()) result.refused = "no thread of this process is named " + name_prefix + "*";
 #else
+  (void)wait_for_names;
   result.refused = "real-time scheduling is implemented for Linux only";
 #endif
   return result;

@@ -5,6 +5,7 @@
 // busy machine delays their wake-ups by milliseconds (measured: the service's loop period jitter p99
 // under two compilers went from 4.0 ms to 0.2 ms of cycle time with it).
 
+#include <chrono>
 #include <string>
 
 namespace plumbline::drivers {
@@ -17,14 +18,18 @@ std::string make_this_thread_realtime(int priority);
 /// What make_threads_realtime did.
 struct ThreadsMadeRealtime {
   int threads = 0;       ///< threads of this process whose name starts with the prefix
-  std::string refused;   ///< why the system refused one (empty: every one runs SCHED_FIFO now)
+  std::string refused;   ///< why not (refused, or none found; empty: every one runs SCHED_FIFO now)
 };
 
 /// Puts every thread of this process whose name (/proc/self/task/TID/comm) starts with `name_prefix` in
 /// SCHED_FIFO at `priority`: for threads a library starts and names, such as Cyclone DDS's receive
 /// threads ("recv", "recvUC", "recvMC"), which its configuration cannot make real-time (Cyclone 0.10
 /// knows only "recv" there, and a refused class fails the whole domain instead of running on). 0 leaves
-/// them as they are.
-ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int priority);
+/// them as they are. A library's threads name themselves once they run, so right after the call that
+/// started them they may still carry the process's name (measured: the mock robot found none of
+/// Cyclone's): with `wait_for_names` the list is read again every 2 ms until it holds threads with the
+/// prefix, the same number twice in a row, for at most that long. None found is reported in `refused`.
+ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int priority,
+                                          std::chrono::milliseconds wait_for_names = std::chrono::milliseconds(0));
 
 }  // namespace plumbline::drivers

@@ -36,6 +36,30 @@ TEST(ThreadsMadeRealtime, FindsTheNamedThreadsOfThisProcess) {
   worker.join();
 }
 
+// A library's thread names itself once it runs: waited for, it is found; not waited for, the reason says
+// none was.
+TEST(ThreadsMadeRealtime, AThreadThatNamesItselfLateIsFoundWhenWaitedFor) {
+  for (const int wait_ms : {0, 500}) {
+    std::atomic<bool> named{false}, stop{false};
+    std::thread worker([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      pthread_setname_np(pthread_self(), "plrt-late-w");
+      named = true;
+      while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    });
+    const ThreadsMadeRealtime r = make_threads_realtime("plrt-late", 5, std::chrono::milliseconds(wait_ms));
+    if (wait_ms == 0) {
+      EXPECT_EQ(r.threads, 0);
+      EXPECT_NE(r.refused.find("no thread"), std::string::npos) << r.refused;
+    } else {
+      EXPECT_TRUE(named);
+      EXPECT_EQ(r.threads, 1);
+    }
+    stop = true;
+    worker.join();
+  }
+}
+
 TEST(ThreadsMadeRealtime, PriorityZeroChangesNothing) {
   const ThreadsMadeRealtime r = make_threads_realtime("", 0);
   EXPECT_EQ(r.threads, 0);
