@@ -51,6 +51,7 @@ ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int pr
                                           std::chrono::milliseconds wait_for_names) {
   ThreadsMadeRealtime result;
   if (priority <= 0) return result;
+  result.priority = priority;
   if (priority > 99) {
     result.refused = "real-time priority " + std::to_string(priority) + " is above 99";
     return result;

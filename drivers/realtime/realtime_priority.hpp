@@ -17,8 +17,15 @@ std::string make_this_thread_realtime(int priority);
 
 /// What make_threads_realtime did.
 struct ThreadsMadeRealtime {
+  int priority = 0;      ///< the priority asked for (0: nothing was asked)
   int threads = 0;       ///< threads of this process whose name starts with the prefix
   std::string refused;   ///< why not (refused, or none found; empty: every one runs SCHED_FIFO now)
+  /// For the caller's log: "2 threads at real-time priority 21 (SCHED_FIFO)" or "at normal priority: why".
+  std::string summary() const {
+    return refused.empty() ? std::to_string(threads) + " threads at real-time priority " + std::to_string(priority) +
+                                 " (SCHED_FIFO)"
+                           : "at normal priority: " + refused;
+  }
 };
 
 /// Puts every thread of this process whose name (/proc/self/task/TID/comm) starts with `name_prefix` in

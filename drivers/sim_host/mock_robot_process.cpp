@@ -47,14 +47,9 @@ MockRobotProcessStats run_mock_robot_process(const MockRobotProcessOptions& opti
   host_params.receive_realtime_priority = options.receive_realtime_priority;
   dds::DdsRobotHost host(host_params, failsafe);
   MarksLog marks_log(options.marks_file);
-  if (options.receive_realtime_priority > 0) {
-    const ThreadsMadeRealtime& r = host.receive_threads();
-    if (r.refused.empty()) {
-      spdlog::info("{} DDS receive threads at real-time priority {} (SCHED_FIFO)", r.threads,
-                   options.receive_realtime_priority);
-    } else {
-      spdlog::warn("DDS receive threads at normal priority: {}", r.refused);
-    }
+  if (const ThreadsMadeRealtime& r = host.receive_threads(); r.priority > 0) {
+    r.refused.empty() ? spdlog::info("DDS receive threads: {}", r.summary())
+                      : spdlog::warn("DDS receive threads: {}", r.summary());
   }
 
   spdlog::info("mock robot '{}' (seed {}) on DDS domain {} at {}x real time; on service loss: {}", scenario.name,

@@ -52,14 +52,9 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
   link_params.imu_spin_margin = runtime_config.robot_link.imu_spin_margin;
   link_params.receive_realtime_priority = runtime_config.robot_link.receive_realtime_priority;
   drivers::dds::DdsRobotLink link(link_params);
-  if (link_params.receive_realtime_priority > 0) {
-    const drivers::ThreadsMadeRealtime& r = link.receive_threads();
-    if (r.refused.empty()) {
-      spdlog::info("{} DDS receive threads at real-time priority {} (SCHED_FIFO)", r.threads,
-                   link_params.receive_realtime_priority);
-    } else {
-      spdlog::warn("DDS receive threads at normal priority: {}", r.refused);
-    }
+  if (const drivers::ThreadsMadeRealtime& r = link.receive_threads(); r.priority > 0) {
+    r.refused.empty() ? spdlog::info("DDS receive threads: {}", r.summary())
+                      : spdlog::warn("DDS receive threads: {}", r.summary());
   }
   if (link_params.imu_spin_margin.count() > 0) {
     spdlog::info("the control thread's wait for the IMU: hybrid, spin margin {:.2f} ms",

@@ -23,7 +23,9 @@ TEST(ThreadsMadeRealtime, FindsTheNamedThreadsOfThisProcess) {
   while (!named) std::this_thread::yield();
   const ThreadsMadeRealtime r = make_threads_realtime("plrt-test", 5);
   EXPECT_EQ(r.threads, 1);
+  EXPECT_EQ(r.priority, 5);
   if (r.refused.empty()) {  // with the privilege: the thread runs SCHED_FIFO at 5 now
+    EXPECT_EQ(r.summary(), "1 threads at real-time priority 5 (SCHED_FIFO)");
     int policy = 0;
     sched_param param{};
     ASSERT_EQ(pthread_getschedparam(worker.native_handle(), &policy, &param), 0);
