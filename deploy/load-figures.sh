@@ -3,7 +3,8 @@
 # service at 1x on their own DDS domain and port, uploads the 20-point bracket plan, runs plumbline-load
 # (it starts the mission, 50 telemetry clients at 20 Hz plus 5 that never read, pauses and resumes every
 # 2 s) and prints one line: the control loop's period jitter p99, pause to PAUSED p99, telemetry latency
-# p99, the CPU share of each process and the 1-minute load before and after. Run from the repository.
+# p99, the CPU share of each process (the service's idle pollers apart) and the 1-minute load before
+# and after. Run from the repository.
 #
 #   deploy/load-figures.sh [--bin DIR] [--out FILE] [--duration S] [--port N] [--domain N]
 #                          [--config FILE] [-- mock robot options...]
@@ -18,7 +19,7 @@ while [ $# -gt 0 ]; do
     --domain) domain=$2; shift 2 ;;
     --config) config=$2; shift 2 ;;
     --) shift; break ;;
-    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "load-figures.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -46,28 +47,45 @@ reply=$(curl -sf -X POST -H "Authorization: Bearer $surveyor" --data-binary @mis
 plan_id=$(echo "$reply" | grep -o '"plan_id":[0-9]*' | cut -d: -f2)
 
 cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
+# The service's idle pollers (runtime.idle_poll) burn what would be idle time: counted apart.
+poller_ticks() {
+  local sum=0 t
+  for t in /proc/"$1"/task/*; do
+    case "$(cat "$t/comm" 2>/dev/null)" in
+      idle-poll/*) sum=$((sum + $(awk '{print $14 + $15}' "$t/stat"))) ;;
+    esac
+  done
+  echo "$sum"
+}
 load_before=$(cut -d' ' -f1 /proc/loadavg)
-robot0=$(cpu_ticks "$robot_pid"); service0=$(cpu_ticks "$service_pid"); t0=$(date +%s.%N)
+robot0=$(cpu_ticks "$robot_pid"); service0=$(cpu_ticks "$service_pid"); poll0=$(poller_ticks "$service_pid")
+t0=$(date +%s.%N)
 "$bin/plumbline-load" --port "$port" --domain "$domain" --plan-id "$plan_id" --service-pid "$service_pid" \
   --duration "$duration" --out "$out" >/dev/null 2>"$data/load.log"
-robot1=$(cpu_ticks "$robot_pid"); service1=$(cpu_ticks "$service_pid"); t1=$(date +%s.%N)
+robot1=$(cpu_ticks "$robot_pid"); service1=$(cpu_ticks "$service_pid"); poll1=$(poller_ticks "$service_pid")
+t1=$(date +%s.%N)
 load_after=$(cut -d' ' -f1 /proc/loadavg)
 kill -TERM "$service_pid"; wait "$service_pid" || true
 kill -TERM "$robot_pid"; wait "$robot_pid" || true
 service_pid=""; robot_pid=""
 
-python3 - "$out" "$load_before" "$load_after" "$robot0" "$robot1" "$service0" "$service1" "$t0" "$t1" <<'PY'
+python3 - "$out" "$load_before" "$load_after" "$robot0" "$robot1" "$service0" "$service1" "$poll0" "$poll1" \
+  "$t0" "$t1" <<'PY'
 import json, os, sys
-out, l0, l1, r0, r1, s0, s1, t0, t1 = sys.argv[1:]
+out, l0, l1, r0, r1, s0, s1, p0, p1, t0, t1 = sys.argv[1:]
 r = json.load(open(out))
 hz, dt = os.sysconf("SC_CLK_TCK"), float(t1) - float(t0)
 r["load_1min"] = [float(l0), float(l1)]
-r["cpu_percent"] = {"mock_robot": 100 * (int(r1) - int(r0)) / hz / dt, "service": 100 * (int(s1) - int(s0)) / hz / dt}
+share = lambda a, b: 100 * (int(b) - int(a)) / hz / dt
+polling = share(p0, p1)
+r["cpu_percent"] = {"mock_robot": share(r0, r1), "service": share(s0, s1) - polling,
+                    "service_idle_polling": polling}
 json.dump(r, open(out, "w"), indent=1)
 loop, t, p = r["control_loop"], r["telemetry"], r["pause_to_paused"]
 print(f"load {l0} -> {l1}: loop jitter p99 {loop.get('jitter_p99_ms', float('nan')):.2f} ms (cycle p99 "
       f"{loop.get('cycle_p99_ms', float('nan')):.2f} ms), pause to PAUSED p99 {p['p99_ms']:.1f} ms ({p['samples']}), "
       f"telemetry latency p99 {t['latency_p99_ms']:.1f} ms, CPU mock robot {r['cpu_percent']['mock_robot']:.1f} % "
-      f"service {r['cpu_percent']['service']:.1f} %, service RSS {r['service_rss_kib']['after'] / 1024:.1f} MB")
+      f"service {r['cpu_percent']['service']:.1f} % (idle polling {polling:.0f} % more), "
+      f"service RSS {r['service_rss_kib']['after'] / 1024:.1f} MB")
 PY
 echo "logs: $data"

@@ -65,6 +65,18 @@ RuntimeConfig runtime_config_from_json(const nlohmann::json& json, const std::st
     const double rt = f.number("control_realtime_priority", c.control_realtime_priority);
     if (!(rt >= 0.0 && rt <= 99.0) || rt != std::floor(rt)) f.fail("control_realtime_priority", "must be an integer in [0, 99]");
     c.control_realtime_priority = static_cast<int>(rt);
+    c.idle_poll = f.boolean("idle_poll", c.idle_poll);
+    if (f.has("idle_poll_cpus")) {
+      const nlohmann::json& cpus = json.at("runtime").at("idle_poll_cpus");
+      if (!cpus.is_array()) f.fail("idle_poll_cpus", "expected an array of CPU numbers (empty: every CPU)");
+      for (std::size_t i = 0; i < cpus.size(); ++i) {
+        if (!cpus[i].is_number_integer() || cpus[i].get<long long>() < 0 || cpus[i].get<long long>() > 1023) {
+          f.fail("idle_poll_cpus",
+                 "element " + std::to_string(i) + " is not a CPU number (an integer in [0, 1023])");
+        }
+        c.idle_poll_cpus.push_back(cpus[i].get<int>());
+      }
+    }
   }
   if (root.has("shutdown")) {
     const JsonFields f = root.object("shutdown");

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,13 @@ struct RuntimeConfig {
   double publish_rate_hz = 50.0;                  ///< status and telemetry into the stream hub (SPEC 8's max)
   /// SCHED_FIFO priority of the 200 Hz control thread (0: normal scheduling; drivers/realtime).
   int control_realtime_priority = 20;
+  /// Keep the CPUs out of their idle halt while a robot is connected: one SCHED_IDLE thread per CPU
+  /// spinning (drivers/realtime/idle_poller.hpp). On a virtual machine a halted vCPU wakes late (the
+  /// development VM: timer wake-ups p99 0.2 to 0.6 ms, p99.9 2 to 3 ms), and that was most of the
+  /// control loop's period jitter; the price is the idle CPU time, burnt instead of saved.
+  bool idle_poll = false;
+  /// The CPUs to keep awake; empty: every CPU the service may run on.
+  std::vector<int> idle_poll_cpus;
   /// kHold pauses the mission (it stays resumable; the robot's own failsafe lands it once the service
   /// is gone); kLand lands it and waits up to land_timeout.
   StopAction on_stop = StopAction::kHold;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -12,6 +14,7 @@
 #include "config/policies_config.hpp"
 #include "config/robot_config.hpp"
 #include "drivers/dds/dds_robot_link.hpp"
+#include "drivers/realtime/idle_poller.hpp"
 #include "service/api/server.hpp"
 #include "service/api/service_config.hpp"
 #include "service/app/control_loop.hpp"
@@ -77,6 +80,9 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
               config.data_dir.c_str());
   std::fflush(stdout);
 
+  // The CPUs are kept awake while there is a robot to control, not while the service waits for one.
+  std::optional<drivers::IdlePoller> idle_poller;
+  if (runtime_config.idle_poll) idle_poller.emplace(runtime_config.idle_poll_cpus);
   bool robot_seen = false;
   while (!stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -84,8 +90,17 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
     if (alive != robot_seen) {
       if (alive) {
         spdlog::info("robot connected on DDS domain {}", runtime_config.robot_link.domain_id);
+        if (idle_poller) {
+          const std::string refused = idle_poller->start();
+          refused.empty() ? spdlog::info("{} while the robot is connected", idle_poller->summary())
+                          : spdlog::warn("no idle polling: {}", refused);
+        }
       } else {
         spdlog::warn("robot link lost");
+        if (idle_poller && idle_poller->running()) {
+          idle_poller->stop();
+          spdlog::info("idle polling stopped until the robot is back");
+        }
       }
       robot_seen = alive;
     }
@@ -95,6 +110,7 @@ int run_service(const ServiceOptions& options, const std::atomic<bool>& stop) {
                                                   runtime_config.land_timeout));
   server.stop();
   loop.stop();
+  if (idle_poller) idle_poller->stop();
   const LoopSummary s = loop.loop_summary();
   spdlog::info("control loop: {} cycles, period p50 {:.3f} ms, jitter p99 {:.3f} ms, cycle p99 {:.3f} ms", s.cycles,
                s.period_p50_ms, s.jitter_p99_ms, s.cycle_p99_ms);

@@ -20,6 +20,8 @@ TEST(RuntimeConfig, TheDemoFileAsShipped) {
   EXPECT_EQ(c.p_B_station, Eigen::Vector3d(1.0, 1.0, 1.6));
   EXPECT_EQ(c.robot_link.imu_spin_margin, std::chrono::microseconds(300));
   EXPECT_EQ(c.robot_link.receive_realtime_priority, 21);
+  EXPECT_TRUE(c.idle_poll);
+  EXPECT_TRUE(c.idle_poll_cpus.empty());
 }
 
 TEST(RuntimeConfig, EveryRuntimeFieldIsOptional) {
@@ -29,6 +31,15 @@ TEST(RuntimeConfig, EveryRuntimeFieldIsOptional) {
   EXPECT_EQ(c.publish_rate_hz, defaults.publish_rate_hz);
   EXPECT_EQ(c.robot_link.imu_spin_margin, defaults.robot_link.imu_spin_margin);
   EXPECT_EQ(c.robot_link.receive_realtime_priority, defaults.robot_link.receive_realtime_priority);
+  EXPECT_FALSE(c.idle_poll);
+  EXPECT_TRUE(c.idle_poll_cpus.empty());
+}
+
+TEST(RuntimeConfig, IdlePollingOnTheCpusNamed) {
+  const nlohmann::json runtime = {{"idle_poll", true}, {"idle_poll_cpus", {1, 0}}};
+  const RuntimeConfig c = runtime_config_from_json({{"runtime", runtime}}, "/etc/plumbline/service.json");
+  EXPECT_TRUE(c.idle_poll);
+  EXPECT_EQ(c.idle_poll_cpus, (std::vector<int>{1, 0}));
 }
 
 TEST(RuntimeConfig, TheSpinMarginInMilliseconds) {
@@ -76,6 +87,11 @@ TEST(RuntimeConfig, BadValuesAreNamedByTheirField) {
   EXPECT_EQ(field_of({{"control_realtime_priority", 0}}), "(accepted)");
   EXPECT_EQ(field_of({{"publish_rate_hz", 0}}), "runtime.publish_rate_hz");
   EXPECT_EQ(field_of({{"placement_yaw_deg", "north"}}), "runtime.placement_yaw_deg");
+  EXPECT_EQ(field_of({{"idle_poll", "yes"}}), "runtime.idle_poll");
+  EXPECT_EQ(field_of({{"idle_poll_cpus", 0}}), "runtime.idle_poll_cpus");
+  EXPECT_EQ(field_of({{"idle_poll_cpus", {0, -1}}}), "runtime.idle_poll_cpus");
+  EXPECT_EQ(field_of({{"idle_poll_cpus", {0.5}}}), "runtime.idle_poll_cpus");
+  EXPECT_EQ(field_of({{"idle_poll_cpus", nlohmann::json::array()}}), "(accepted)");
 }
 
 }  // namespace
