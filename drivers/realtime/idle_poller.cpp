@@ -49,8 +49,7 @@ std::string become_poller(int cpu) {
 
 }  // namespace
 
-IdlePoller::IdlePoller(std::vector<int> cpus)
-    : cpus_(std::move(cpus)), stop_(std::make_unique<std::atomic<bool>>(false)) {
+IdlePoller::IdlePoller(std::vector<int> cpus) : cpus_(std::move(cpus)) {
 #if defined(__linux__)
   if (cpus_.empty()) cpus_ = allowed_cpus();
 #endif
@@ -64,16 +63,16 @@ std::string IdlePoller::start() {
   if (running()) return {};
 #if defined(__linux__)
   if (cpus_.empty()) return "no CPU to poll on";
-  stop_->store(false);
+  stop_.store(false);
   std::string refused;
   for (const int cpu : cpus_) {
     std::promise<std::string> ready;
     std::future<std::string> reason = ready.get_future();
-    threads_.emplace_back([cpu, ready = std::move(ready), stop = stop_.get()]() mutable {
+    threads_.emplace_back([cpu, ready = std::move(ready), this]() mutable {
       const std::string why = become_poller(cpu);
       ready.set_value(why);
       if (!why.empty()) return;
-      while (!stop->load(std::memory_order_relaxed)) cpu_relax();
+      while (!stop_.load(std::memory_order_relaxed)) cpu_relax();
     });
     refused = reason.get();
     if (!refused.empty()) break;
@@ -86,7 +85,7 @@ std::string IdlePoller::start() {
 }
 
 void IdlePoller::stop() {
-  stop_->store(true);
+  stop_.store(true);
   for (std::thread& t : threads_) t.join();
   threads_.clear();
 }

@@ -15,7 +15,6 @@
 // runs only while the service has a robot to control.
 
 #include <atomic>
-#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -43,7 +42,7 @@ class IdlePoller {
 
  private:
   std::vector<int> cpus_;
-  std::unique_ptr<std::atomic<bool>> stop_;
+  std::atomic<bool> stop_{false};
   std::vector<std::thread> threads_;
 };
 
