@@ -1,12 +1,16 @@
 // The service stack as separate processes over DDS on loopback (issue 7): the mission requests reach the
 // control loop and come back as phases, target statuses and a stake-out report; a graceful stop and a
 // kill -9 in the middle of a mission both leave it resumable, and resuming never visits a finished point
-// again nor marks one twice.
+// again nor marks one twice; the CPUs are kept awake only while a robot is connected.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <ostream>
+#include <string>
+#include <thread>
 
 #include "tests/integration/service_stack.hpp"
 
@@ -128,6 +132,53 @@ TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMiss
 
   EXPECT_EQ(stack.stop_service(), 0) << stack.logs();
   EXPECT_EQ(stack.stop_robot(), 0) << stack.logs();
+}
+
+/// The service's threads named idle-poll/N (drivers/realtime/idle_poller.hpp).
+int idle_pollers_of(pid_t pid) {
+  int n = 0;
+  std::error_code error;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", error)) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    if (name.rfind("idle-poll/", 0) == 0) ++n;
+  }
+  return n;
+}
+
+bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return condition();
+}
+
+// demo.json keeps the CPUs awake (runtime.idle_poll) while a robot is connected only: no pollers while
+// the service waits for one, one per CPU once it is there, none once its link is lost.
+TEST(ServiceStack, IdlePollingRunsWhileTheRobotIsConnected) {
+  ServiceStack stack(speed());
+  const unsigned short port = stack.start_service();
+  ASSERT_NE(port, 0);
+  const pid_t pid = stack.service().pid();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(idle_pollers_of(pid), 0) << "polling without a robot";
+
+  stack.start_robot();
+  const int cpus = static_cast<int>(std::thread::hardware_concurrency());
+  EXPECT_TRUE(eventually([&] { return idle_pollers_of(pid) > 0; }, std::chrono::seconds(20))) << stack.logs();
+  EXPECT_GE(idle_pollers_of(pid), 1);
+  EXPECT_LE(idle_pollers_of(pid), cpus);
+  EXPECT_NE(stack.service().log().find("idle polling on CPU"), std::string::npos) << stack.service().log();
+
+  EXPECT_EQ(stack.stop_robot(), 0) << stack.logs();
+  EXPECT_TRUE(eventually([&] { return idle_pollers_of(pid) == 0; }, std::chrono::seconds(10)))
+      << stack.logs();
+  EXPECT_NE(stack.service().log().find("idle polling stopped until the robot is back"), std::string::npos)
+      << stack.service().log();
+  EXPECT_EQ(stack.stop_service(), 0) << stack.logs();
 }
 
 // Where in the mission the service is killed: the stream message after which kill -9 comes.
