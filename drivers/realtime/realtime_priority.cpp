@@ -29,23 +29,21 @@ std::string make_this_thread_realtime(int priority) {
 #endif
 }
 
-namespace {
-
+std::vector<NamedThread> threads_named(const std::string& prefix, std::error_code& error, int process) {
+  std::vector<NamedThread> found;
 #if defined(__linux__)
-/// The thread ids of this process whose name starts with `prefix`, with their names.
-std::vector<std::pair<pid_t, std::string>> threads_named(const std::string& prefix, std::error_code& error) {
-  std::vector<std::pair<pid_t, std::string>> found;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", error)) {
+  const std::string tasks = process > 0 ? "/proc/" + std::to_string(process) + "/task" : "/proc/self/task";
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
     std::ifstream comm(task.path() / "comm");
     std::string name;
     if (!std::getline(comm, name) || name.rfind(prefix, 0) != 0) continue;
-    found.emplace_back(static_cast<pid_t>(std::stol(task.path().filename().string())), name);
+    found.push_back({std::stoi(task.path().filename().string()), name});
   }
+#else
+  error = std::make_error_code(std::errc::function_not_supported);
+#endif
   return found;
 }
-#endif
-
-}  // namespace
 
 ThreadsMadeRealtime make_threads_realtime(const std::string& name_prefix, int priority,
                                           std::chrono::milliseconds wait_for_names) {

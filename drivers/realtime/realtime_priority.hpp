@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <string>
+#include <system_error>
+#include <vector>
 
 namespace plumbline::drivers {
 
@@ -14,6 +16,16 @@ namespace plumbline::drivers {
 /// why the system refused (no CAP_SYS_NICE, a container's limits), or an empty string on success; the
 /// caller logs it and runs on at normal priority.
 std::string make_this_thread_realtime(int priority);
+
+/// A thread by its id and name (/proc/PID/task/TID/comm).
+struct NamedThread {
+  int tid = 0;
+  std::string name;
+};
+
+/// The threads of `process` (0: this one) whose name starts with `prefix`. `error` is set when the list
+/// cannot be read (no such process, not Linux).
+std::vector<NamedThread> threads_named(const std::string& prefix, std::error_code& error, int process = 0);
 
 /// What make_threads_realtime did.
 struct ThreadsMadeRealtime {

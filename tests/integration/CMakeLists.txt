@@ -2,7 +2,7 @@
 if(TARGET plumbline-service AND TARGET plumbline-mock-robot)
   plumbline_test(NAME service_stack_tests LABEL integration LOCK dds_domain TIMEOUT 180
     SOURCES service_stack_test.cpp scripted_mission_test.cpp
-    DEPS service_test_client plumbline_child_process plumbline::missions_report)
+    DEPS service_test_client plumbline_child_process plumbline::missions_report plumbline::drivers_realtime)
   target_compile_definitions(service_stack_tests PRIVATE
     PLUMBLINE_MOCK_ROBOT_BIN="$<TARGET_FILE:plumbline-mock-robot>"
     PLUMBLINE_SERVICE_BIN="$<TARGET_FILE:plumbline-service>")

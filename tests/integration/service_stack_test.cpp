@@ -4,14 +4,13 @@
 // again nor marks one twice; the CPUs are kept awake only while a robot is connected.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <ostream>
 #include <string>
 #include <thread>
 
+#include "drivers/realtime/realtime_priority.hpp"
 #include "tests/integration/service_stack.hpp"
 
 namespace plumbline::integration {
@@ -135,15 +134,10 @@ TEST(ServiceStack, CommandsFlowThroughTheControlLoopAndAGracefulStopKeepsTheMiss
 }
 
 /// The service's threads named idle-poll/N (drivers/realtime/idle_poller.hpp).
-int idle_pollers_of(pid_t pid) {
-  int n = 0;
+int idle_pollers_of(int pid) {
   std::error_code error;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", error)) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    std::getline(comm, name);
-    if (name.rfind("idle-poll/", 0) == 0) ++n;
-  }
+  const int n = static_cast<int>(drivers::threads_named("idle-poll/", error, pid).size());
+  EXPECT_FALSE(error) << error.message();
   return n;
 }
 
@@ -162,7 +156,7 @@ TEST(ServiceStack, IdlePollingRunsWhileTheRobotIsConnected) {
   ServiceStack stack(speed());
   const unsigned short port = stack.start_service();
   ASSERT_NE(port, 0);
-  const pid_t pid = stack.service().pid();
+  const int pid = stack.service().pid();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(idle_pollers_of(pid), 0) << "polling without a robot";
 

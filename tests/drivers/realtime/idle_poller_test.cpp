@@ -7,12 +7,14 @@
 #include <sched.h>
 #include <sys/types.h>
 
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
+#include <system_error>
 
 #include <gtest/gtest.h>
+
+#include "drivers/realtime/realtime_priority.hpp"
 
 namespace plumbline::drivers {
 namespace {
@@ -25,21 +27,18 @@ struct PollerThread {
 /// This process's threads named idle-poll/N, by N.
 std::map<int, PollerThread> poller_threads() {
   std::map<int, PollerThread> found;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    std::getline(comm, name);
-    if (name.rfind("idle-poll/", 0) != 0) continue;
-    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
-    PollerThread t;
-    t.policy = ::sched_getscheduler(tid);
-    std::ifstream status(task.path() / "status");
+  std::error_code error;
+  for (const NamedThread& t : threads_named("idle-poll/", error)) {
+    PollerThread p;
+    p.policy = ::sched_getscheduler(t.tid);
+    std::ifstream status("/proc/self/task/" + std::to_string(t.tid) + "/status");
     for (std::string line; std::getline(status, line);) {
       if (line.rfind("Cpus_allowed_list:", 0) == 0)
-        t.affinity = line.substr(line.find_first_not_of(" \t", 18));
+        p.affinity = line.substr(line.find_first_not_of(" \t", 18));
     }
-    found[std::stoi(name.substr(10))] = t;
+    found[std::stoi(t.name.substr(10))] = p;
   }
+  EXPECT_FALSE(error) << error.message();
   return found;
 }
 

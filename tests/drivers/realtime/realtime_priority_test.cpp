@@ -4,9 +4,12 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <system_error>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -34,6 +37,27 @@ TEST(ThreadsMadeRealtime, FindsTheNamedThreadsOfThisProcess) {
   } else {
     EXPECT_NE(r.refused.find("plrt-test-w"), std::string::npos) << r.refused;
   }
+  stop = true;
+  worker.join();
+}
+
+TEST(ThreadsNamed, ListsThisProcessOrAnotherAndSaysWhenItCannot) {
+  std::atomic<bool> named{false}, stop{false};
+  std::thread worker([&] {
+    pthread_setname_np(pthread_self(), "plrt-list-w");
+    named = true;
+    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  while (!named) std::this_thread::yield();
+  std::error_code error;
+  const std::vector<NamedThread> mine = threads_named("plrt-list", error);
+  EXPECT_FALSE(error);
+  ASSERT_EQ(mine.size(), 1u);
+  EXPECT_EQ(mine[0].name, "plrt-list-w");
+  EXPECT_EQ(threads_named("plrt-list", error, static_cast<int>(::getpid())).size(), 1u);  // by its id
+  EXPECT_FALSE(error);
+  EXPECT_TRUE(threads_named("plrt-list", error, 0x3fffffff).empty());  // no such process
+  EXPECT_TRUE(error);
   stop = true;
   worker.join();
 }
