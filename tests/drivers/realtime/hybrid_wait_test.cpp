@@ -61,19 +61,26 @@ TEST(HybridWait, SleepUntilNeverReturnsEarly) {
   }
 }
 
+// The sleep before the margin can end late (on the development VM a wake-up from an idle CPU was late by
+// up to 8 ms, docs/api.md "Idle polling"), and then there is nothing left to spin for: of five tries with
+// a 3 ms margin, at least one must have polled before the expected instant, none earlier than the margin.
 TEST(HybridPoll, PollsNoEarlierThanTheMarginBeforeTheExpectedInstant) {
-  const auto expected = SteadyClock::now() + 5ms;
-  const auto margin = 1ms;
-  SteadyClock::time_point first_poll{};
-  int polls = 0;
-  const bool ready = hybrid_poll_until(expected, expected + margin, margin, [&] {
-    if (polls++ == 0) first_poll = SteadyClock::now();
-    return SteadyClock::now() >= expected;  // the event comes when it was expected
-  });
-  EXPECT_TRUE(ready);
-  EXPECT_GE(first_poll, expected - margin);
-  EXPECT_GT(polls, 1);  // it polled while spinning, not once after a sleep
-  EXPECT_GE(SteadyClock::now(), expected);
+  const auto margin = 3ms;
+  int spun = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto expected = SteadyClock::now() + 5ms;
+    SteadyClock::time_point first_poll{};
+    int polls = 0;
+    const bool ready = hybrid_poll_until(expected, expected + margin, margin, [&] {
+      if (polls++ == 0) first_poll = SteadyClock::now();
+      return SteadyClock::now() >= expected;  // the event comes when it was expected
+    });
+    EXPECT_TRUE(ready);
+    EXPECT_GE(first_poll, expected - margin);
+    EXPECT_GE(SteadyClock::now(), expected);
+    if (first_poll < expected) ++spun;  // it polled while spinning, not once after a sleep
+  }
+  EXPECT_GE(spun, 1);
 }
 
 TEST(HybridPoll, GivesUpAtItsBoundWhenTheEventDoesNotCome) {
