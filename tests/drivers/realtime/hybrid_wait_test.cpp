@@ -64,6 +64,8 @@ TEST(HybridWait, SleepUntilNeverReturnsEarly) {
 // The sleep before the margin can end late (on the development VM a wake-up from an idle CPU was late by
 // up to 8 ms, docs/api.md "Idle polling"), and then there is nothing left to spin for: of five tries with
 // a 3 ms margin, at least one must have polled before the expected instant, none earlier than the margin.
+// (The previous version also failed under ctest -j2 when the bound expected + margin passed while the
+// thread was preempted.)
 TEST(HybridPoll, PollsNoEarlierThanTheMarginBeforeTheExpectedInstant) {
   const auto margin = 3ms;
   int spun = 0;
@@ -71,7 +73,8 @@ TEST(HybridPoll, PollsNoEarlierThanTheMarginBeforeTheExpectedInstant) {
     const auto expected = SteadyClock::now() + 5ms;
     SteadyClock::time_point first_poll{};
     int polls = 0;
-    const bool ready = hybrid_poll_until(expected, expected + margin, margin, [&] {
+    // Given up only far beyond: a test thread preempted across a short bound would give up unseen.
+    const bool ready = hybrid_poll_until(expected, expected + 1s, margin, [&] {
       if (polls++ == 0) first_poll = SteadyClock::now();
       return SteadyClock::now() >= expected;  // the event comes when it was expected
     });
