@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/control/navigation_cycle.hpp"
+#include "core/control/tool_pose_predictor.hpp"
 #include "drivers/sim/mock_robot.hpp"
 #include "service/cli/circle_trajectory.hpp"
 #include "service/runtime/perfect_state_source.hpp"
@@ -72,6 +73,7 @@ RunErrors run_once(const AblationOptions& o, AblationConfig config, std::uint64_
   robot.set_base_state(start);
   runtime::PerfectStateSource state(robot);
   control::NavigationCycle navigation(nav_params, extrinsics);
+  control::ToolPosePredictor tool_pose;
 
   const TimeNs control_period = nav_params.nominal_period_ns;
   const TimeNs sample_period = from_seconds(1.0 / o.sample_rate);
@@ -107,6 +109,12 @@ RunErrors run_once(const AblationOptions& o, AblationConfig config, std::uint64_
         tare += (raw_compression - tare) / tare_samples;
       }
       const runtime::StateEstimate est = state.estimate(now, X_ST);
+      // Held by the ceiling, the tool moves only with its wheels (control::ToolPosePredictor).
+      tool_pose.add_base_pose(now, est.X_OI * extrinsics.X_IS);
+      const Eigen::Vector3d& ee_velocity_B = navigation.last().telemetry.ee_velocity_B;
+      const geometry::RigidTransform X_ST_now = tool_pose.predict(
+          now, tool_t, X_ST, est.X_BO.rotation().transpose() * Eigen::Vector3d(ee_velocity_B.x(), ee_velocity_B.y(), 0.0),
+          ee_velocity_B.z(), in_contact && tool_fresh);
       if (contact && now >= t_tare_end && !in_contact) {
         const bool compressed = tool_fresh && raw_compression - tare >= kContactCompression;
         const bool touching =
@@ -121,7 +129,7 @@ RunErrors run_once(const AblationOptions& o, AblationConfig config, std::uint64_
       in.v_OI_O = est.v_OI_O;
       in.w_OI_I = est.w_OI_I;
       in.X_BO = est.X_BO;
-      in.X_ST = X_ST;
+      in.X_ST = X_ST_now;
       in.has_tool_pose = tool_fresh;
       in.depth = depth;
       in.has_depth = depth_fresh;

@@ -52,6 +52,7 @@ drivers::sim::AblationSwitches ablation_switches(AblationConfig config);
 struct AblationOptions {
   drivers::sim::Scenario scenario;  ///< the base scenario (missions/scenarios/paper_lab.json)
   std::string scenario_file;        ///< for the result's config
+  std::string policies_file;        ///< for the result's config; empty: the built-in defaults
   int seeds = 5;
   std::uint64_t first_seed = 1;
   double radius = 0.25;        ///< [m] (paper)

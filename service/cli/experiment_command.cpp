@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "config/estimator_config.hpp"
+#include "config/policies_config.hpp"
 #include "config/scenario_config.hpp"
 #include "service/cli/mission_experiments.hpp"
 #include "service/cli/ablation_experiment.hpp"
@@ -21,6 +22,7 @@ struct AblationArgs {
   std::uint64_t first_seed = 1;
   std::string out;
   std::string scenario = "missions/scenarios/paper_lab.json";
+  std::string policies;  // empty: the built-in defaults (what deploy/config/policies.json holds)
   double revolutions = 1.0;
 };
 
@@ -28,11 +30,13 @@ int run_ablation_command(const AblationArgs& args) {
   experiments::AblationOptions options;
   try {
     options.scenario = config::load_scenario(args.scenario);
+    if (!args.policies.empty()) options.navigation = config::load_navigation_params(args.policies);
   } catch (const std::exception& e) {
     std::cerr << "plumbline experiment ablation: " << e.what() << "\n";
     return 2;
   }
   options.scenario_file = args.scenario;
+  options.policies_file = args.policies;
   options.seeds = args.seeds;
   options.first_seed = args.first_seed;
   options.revolutions = args.revolutions;
@@ -147,6 +151,10 @@ void add_experiment_command(CLI::App& app) {
   ablation->add_option("--first-seed", args->first_seed, "First seed");
   ablation->add_option("--out", args->out, "Result JSON file")->required();
   ablation->add_option("--scenario", args->scenario, "Scenario file (perfect state)")->check(CLI::ExistingFile);
+  ablation->add_option("--policies", args->policies,
+                       "Navigation policies' tuning (JSON, as deploy/config/policies.json; default: its built-in "
+                       "defaults)")
+      ->check(CLI::ExistingFile);
   ablation->add_option("--revolutions", args->revolutions, "Revolutions of the circle per run")
       ->check(CLI::PositiveNumber);
   ablation->callback([args]() {

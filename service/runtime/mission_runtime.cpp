@@ -58,8 +58,8 @@ const CycleRecord& MissionRuntime::cycle() {
   const TimeNs t = robot_.now();
   const bool tool_fresh = age(t, tool_t_) <= params_.tool_stale_ns;
   const bool depth_fresh = age(t, depth_t_) <= params_.depth_stale_ns;
-  const geometry::RigidTransform X_ST = tool_fresh ? X_ST_ : X_ST_rest_;
-  StateEstimate est = state_.estimate(t, X_ST);
+  const geometry::RigidTransform X_ST_sample = tool_fresh ? X_ST_ : X_ST_rest_;
+  StateEstimate est = state_.estimate(t, X_ST_sample);
   // The platform's own weight sags the springs by m g / k_z (about 3 mm on the paper's platform), as much
   // on the ground as in hover: the reading on the ground before takeoff is the zero (a tare, as a scale).
   const double raw_compression = params_.h_0 - X_ST_.translation().z();
@@ -72,6 +72,14 @@ const CycleRecord& MissionRuntime::cycle() {
   const double compression = tool_fresh ? std::max(0.0, raw_compression - compression_tare_) : 0.0;
   // Pressed against the ceiling, the tool lies flush with it: its measured attitude fixes the base's tilt.
   const bool in_contact = compression > params_.pen_contact_compression;
+  // Held by the ceiling, the tool moves only with its wheels: the base's motion since the sample (20 to
+  // 37 ms) is taken out of it and the wheels' commanded motion put in (control::ToolPosePredictor).
+  tool_pose_.add_base_pose(t, est.X_OI * params_.extrinsics.X_IS);
+  const Eigen::Vector3d& ee_velocity_B = navigation_.last().telemetry.ee_velocity_B;
+  const geometry::RigidTransform X_ST = tool_pose_.predict(
+      t, tool_t_, X_ST_sample,
+      est.X_BO.rotation().transpose() * Eigen::Vector3d(ee_velocity_B.x(), ee_velocity_B.y(), 0.0),
+      ee_velocity_B.z(), in_contact && tool_fresh);
   est.X_OI = leveling_.apply(t, in_contact, est.X_BO, est.X_OI, params_.extrinsics.X_IS.rotation() * X_ST.rotation(),
                              params_.extrinsics.p_IP);
   // Rolling on the ceiling, the tip moves only with the wheels: every prism sample of the contact pins it.

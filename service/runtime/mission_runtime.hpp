@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/control/navigation_cycle.hpp"
+#include "core/control/tool_pose_predictor.hpp"
 #include "core/geometry/frame_chain.hpp"
 #include "drivers/robot_interface.hpp"
 #include "missions/plan/plan.hpp"
@@ -111,6 +112,7 @@ class MissionRuntime {
   CycleRecord record_;
   geometry::RigidTransform X_ST_;
   geometry::RigidTransform X_ST_rest_;
+  control::ToolPosePredictor tool_pose_;
   TimeNs tool_t_ = -1, depth_t_ = -1, prism_t_ = -1, vio_t_ = -1, imu_t_ = -1;
   double depth_ = 0.0;
   double compression_tare_ = 0.0;  ///< spring compression under the platform's weight, on the ground [m]
