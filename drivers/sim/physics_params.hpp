@@ -33,10 +33,11 @@ struct ImpedanceParams {
   /// controllers integrate to cancel thrust-model errors and steady forces; docs/mock-robot.md).
   double ki = 2.0;
   double max_integral_accel = 2.0;   ///< anti-windup bound of the integral term [m/s^2] (default)
-  /// Attitude stiffness per unit inertia [s^-2] (default, not published): pushing 15 N at 0.18 m above I
-  /// is a column under compression; below about 150 s^-2 the base buckles (docs/mock-robot.md).
-  double kp_rot = 200.0;
-  double kd_rot = 28.0;  ///< attitude damping per unit inertia [s^-1] (default: damping ratio 1)
+  /// Attitude stiffness per unit inertia [s^-2] (default, not published; tuned for E1): the base tilts by
+  /// degrees in free flight, which contact with rigid rods removes; pushing 15 N at 0.18 m above I stays
+  /// stable with the legs' tilt stiffness k_tilt (docs/mock-robot.md).
+  double kp_rot = 20.0;
+  double kd_rot = 8.94;  ///< attitude damping per unit inertia [s^-1] (default: damping ratio 1)
   double max_accel = 9.81;           ///< [m/s^2], OMAV controller
   double max_angular_accel = 10.0;   ///< [rad/s^2], OMAV controller
   double max_force_beyond_gravity = 42.0;            ///< [N] (default from the acceleration limits)
@@ -47,10 +48,10 @@ struct ImpedanceParams {
 /// Ornstein-Uhlenbeck disturbance per axis: dx = -x/tau dt + sigma sqrt(2/tau) dW (stationary std sigma).
 /// The force acts in B: force_sigma on x and y, vertical_force_sigma on z.
 struct DisturbanceParams {
-  double force_sigma = 1.3;    ///< [N] on x and y (SPEC 6 default 0.3; tuned to E1's free flight, docs/mock-robot.md)
-  double vertical_force_sigma = 0.3;  ///< [N] on z (SPEC 6 default; E1's free-flight base error, docs/mock-robot.md)
+  double force_sigma = 0.96;   ///< [N] on x and y (SPEC 6 default 0.3; tuned to E1's free flight and frictionless contact)
+  double vertical_force_sigma = 1.0;  ///< [N] on z (SPEC 6 default 0.3; tuned to E1's free-flight base error)
   double force_tau = 0.5;      ///< [s] (default)
-  double torque_sigma = 0.03;  ///< [N m] per axis (default; tuned: E1)
+  double torque_sigma = 0.15;  ///< [N m] per axis (SPEC 6 default 0.03; tuned: E1's free-flight tilt)
   double torque_tau = 0.5;     ///< [s] (default)
 };
 
@@ -73,8 +74,8 @@ struct EndEffectorParams {
   double k_lateral = 6.0;            ///< lateral stiffness [N/m] (default, tuned: E1; near-vertical legs)
   double lateral_damping_ratio = 0.4;  ///< (default, as the vertical mode)
   double lateral_travel = 0.020;     ///< end stop radius [m] (paper: up to 2 cm)
-  double k_tilt = 1.8;               ///< roll/pitch stiffness base-to-platform [N m/rad] (default: k_z r^2 / 2
-                                     ///< with the legs' attachment radius r = 0.06 m)
+  double k_tilt = 5.0;               ///< roll/pitch stiffness base-to-platform [N m/rad] (default: k_z r^2 / 2
+                                     ///< with the legs' attachment radius r = 0.1 m)
   double tilt_damping_ratio = 0.4;   ///< of the tilt mode on the base's roll inertia (default)
   double k_yaw = 0.02;               ///< yaw stiffness [N m/rad] (default: the legs barely resist twist)
   double yaw_damping = 2e-3;         ///< [N m s/rad] (default)

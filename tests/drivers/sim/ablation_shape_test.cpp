@@ -1,12 +1,10 @@
 // Experiment E1 at a reduced size (three seeds, one revolution), flown through the navigation policies
 // (NavigationCycle), against the paper's design validation: free flight near the paper's 22.6 mm with the
 // base's xyz error no larger than about the end-effector's xy error (the paper: 21.6 against 22.6 mm; the
-// disturbance's vertical sigma decides it), contact better than free flight, compliance without actuation
-// worse than frictionless contact, actuation down to a few millimeters, the full system best.
-// NOT asserted, because the mock robot does not reproduce it (docs/mock-robot.md, "Why frictionless
-// contact barely helps"): that contact almost halves the free-flight error (the paper's ratio 22.6 / 14.5
-// = 1.56; ours is about 1.12, and the test asserts only > 1.05). The full run is `plumbline experiment
-// ablation`.
+// disturbance's vertical sigma decides it), frictionless contact almost halving the free-flight error (the
+// paper's ratio 22.6 / 14.5 = 1.56; ours about 1.5: contact removes the base's tilt, docs/mock-robot.md),
+// compliance without actuation worse than frictionless contact, actuation down to a few millimeters, the
+// full system best. The full run is `plumbline experiment ablation`.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -33,10 +31,10 @@ TEST(AblationShape, TheMockRobotReproducesThePapersDesignValidation) {
   // Like with like: the paper's base error is xyz and no larger than its free-flight end-effector error;
   // with the free-flight disturbance on z as on x and y it was 1.41 times the end-effector's.
   EXPECT_LT(base(AblationConfig::kFreeFlight), 1.15 * ee(AblationConfig::kFreeFlight));
-  EXPECT_LT(ee(AblationConfig::kFrictionless), 0.95 * ee(AblationConfig::kFreeFlight));
+  EXPECT_GT(ee(AblationConfig::kFreeFlight), 1.35 * ee(AblationConfig::kFrictionless));
   EXPECT_GT(ee(AblationConfig::kSpringDampers), 1.2 * ee(AblationConfig::kFrictionless));
   EXPECT_LT(ee(AblationConfig::kActuation), 5.0);
-  EXPECT_LE(ee(AblationConfig::kFull), ee(AblationConfig::kActuation));
+  EXPECT_LT(ee(AblationConfig::kFull), 0.85 * ee(AblationConfig::kActuation));
   // The base: contact steadies it (no height error), compliance lets it move against the held tool.
   EXPECT_LT(base(AblationConfig::kFrictionless), base(AblationConfig::kFreeFlight));
   EXPECT_GT(base(AblationConfig::kFull), base(AblationConfig::kActuation));
