@@ -130,11 +130,27 @@ void BaseReferenceIntegrator::hold_within_lead(const geometry::RigidTransform& X
   }
   reference_.X_OI.set_translation(X_OI.translation() + lead);
 
+  const Eigen::Matrix3d& R_ref = reference_.X_OI.rotation();
+  const Eigen::Matrix3d& R_est = X_OI.rotation();
+  if (limits_.level_attitude) {
+    // Level, only the heading leads: the reference stays level however the base tilts. Held within the
+    // lead of the tilted pose (below), a reference dragged along by a base a torque had tilted beyond the
+    // lead no longer pulled it back level nor damped its tilting (its angular velocity was the base's): a
+    // soft attitude loop under the mock's torque disturbance flipped over in transit (E3 seed 3).
+    // cos(lead) from the two headings' unit vectors (R's x axis projected on the horizontal).
+    const double r_est = std::sqrt(R_est(0, 0) * R_est(0, 0) + R_est(1, 0) * R_est(1, 0));
+    if (!(r_est > 0.0)) return;  // the base's x axis vertical: no heading to lead
+    const double c = (R_ref(0, 0) * R_est(0, 0) + R_ref(1, 0) * R_est(1, 0)) / r_est;
+    if (c >= cos_max_angle_lead_) return;
+    const double out = R_est(0, 0) * R_ref(1, 0) - R_est(1, 0) * R_ref(0, 0) >= 0.0 ? 1.0 : -1.0;  // sin(lead)
+    reference_.X_OI.set_rotation(heading_turned(R_est, out * limits_.max_angle_lead));
+    const double outward = (w_O_.z() - w_OI_O.z()) * out;
+    if (outward > 0.0) w_O_.z() -= outward * out;
+    return;
+  }
   // Rotation lead, measured in O: R_ref = Exp(phi) R_est. The trace gives cos |phi| cheaply
   // (trace(R_ref R_est^T) is the elementwise product's sum, without the matrix product); the axis is only
   // needed beyond the limit.
-  const Eigen::Matrix3d& R_ref = reference_.X_OI.rotation();
-  const Eigen::Matrix3d& R_est = X_OI.rotation();
   if (0.5 * (R_ref.cwiseProduct(R_est).sum() - 1.0) >= cos_max_angle_lead_) {
     return;
   }

@@ -7,25 +7,28 @@
 namespace plumbline::control {
 
 void ToolPosePredictor::add_base_pose(TimeNs t_ns, const geometry::RigidTransform& X_OS) {
-  if (!history_.empty() && t_ns <= history_.back().first) history_.clear();  // time went back: start over
-  history_.emplace_back(t_ns, X_OS);
-  while (history_.size() > 2 && t_ns - history_[1].first >= history_ns_) history_.pop_front();
+  if (size_ > 0 && t_ns <= at(size_ - 1).t_ns) size_ = 0;  // time went back: start over
+  if (size_ == kCapacity) first_ = (first_ + 1) % kCapacity, --size_;
+  ring_[(first_ + size_) % kCapacity] = {t_ns, X_OS};
+  ++size_;
+  // Keep the newest pose at or before t - history (it brackets a sample that old) and all after it.
+  while (size_ > 2 && t_ns - at(1).t_ns >= history_ns_) first_ = (first_ + 1) % kCapacity, --size_;
 }
 
 bool ToolPosePredictor::base_pose_at(TimeNs t_ns, geometry::RigidTransform& X_OS) const {
-  if (history_.empty() || t_ns < history_.front().first || t_ns > history_.back().first) return false;
-  std::size_t i = 1;
-  while (i < history_.size() && history_[i].first < t_ns) ++i;
-  if (i == history_.size() || history_[i].first == t_ns) {
-    X_OS = history_[i == history_.size() ? i - 1 : i].second;
+  if (size_ == 0 || t_ns < at(0).t_ns || t_ns > at(size_ - 1).t_ns) return false;
+  std::size_t i = size_ - 1;  // samples are recent: search from the newest
+  while (i > 0 && at(i - 1).t_ns >= t_ns) --i;
+  const Entry& e1 = at(i);
+  if (i == 0 || e1.t_ns == t_ns) {
+    X_OS = e1.X_OS;
     return true;
   }
-  const auto& [t0, X0] = history_[i - 1];
-  const auto& [t1, X1] = history_[i];
-  const double s = static_cast<double>(t_ns - t0) / static_cast<double>(t1 - t0);
-  const Eigen::Quaterniond q0(X0.rotation()), q1(X1.rotation());
+  const Entry& e0 = at(i - 1);
+  const double s = static_cast<double>(t_ns - e0.t_ns) / static_cast<double>(e1.t_ns - e0.t_ns);
+  const Eigen::Quaterniond q0(e0.X_OS.rotation()), q1(e1.X_OS.rotation());
   X_OS = geometry::RigidTransform(q0.slerp(s, q1).normalized(),
-                                  (1.0 - s) * X0.translation() + s * X1.translation());
+                                  (1.0 - s) * e0.X_OS.translation() + s * e1.X_OS.translation());
   return true;
 }
 

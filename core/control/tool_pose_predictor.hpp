@@ -13,8 +13,8 @@
 // the sample's age and seen from the base's pose now:
 //   X_ST(t) = X_OS(t)^-1 [R_z(w_z a), v a] X_OT(t_s),   a = t - t_s.
 // Free, or with no base pose in the history at t_s, the sample is returned unchanged.
-#include <deque>
-#include <utility>
+#include <array>
+#include <cstddef>
 
 #include <Eigen/Core>
 
@@ -25,7 +25,9 @@ namespace plumbline::control {
 
 class ToolPosePredictor {
  public:
-  /// `history_ns`: how far back base poses are kept (longer than the tool pose's staleness limit).
+  /// `history_ns`: how far back base poses are kept (longer than the tool pose's staleness limit); at
+  /// most kCapacity of them (0.32 s of 200 Hz cycles). Nothing allocates.
+  static constexpr std::size_t kCapacity = 64;
   explicit ToolPosePredictor(TimeNs history_ns = 250 * kNsPerMillisecond) : history_ns_(history_ns) {}
 
   /// The tool camera's frame S in O at time t_ns (X_OI X_IS), once per cycle in increasing time.
@@ -40,11 +42,18 @@ class ToolPosePredictor {
   /// X_OS at t_ns, interpolated between the poses added around it; false outside the history.
   bool base_pose_at(TimeNs t_ns, geometry::RigidTransform& X_OS) const;
 
-  void clear() { history_.clear(); }
+  void clear() { size_ = 0; }
 
  private:
+  struct Entry {
+    TimeNs t_ns = 0;
+    geometry::RigidTransform X_OS;
+  };
+  const Entry& at(std::size_t i) const { return ring_[(first_ + i) % kCapacity]; }  // 0: the oldest
+
   TimeNs history_ns_;
-  std::deque<std::pair<TimeNs, geometry::RigidTransform>> history_;
+  std::array<Entry, kCapacity> ring_;
+  std::size_t first_ = 0, size_ = 0;
 };
 
 }  // namespace plumbline::control

@@ -73,6 +73,33 @@ TEST(BaseReferenceIntegrator, CannotWindUpAgainstAHeldBackBase) {
   EXPECT_LT(base.reference().X_OI.translation().x() - 2.0, limits.max_horizontal_lead);
 }
 
+TEST(BaseReferenceIntegrator, StaysLevelWhenTheBaseTiltsBeyondTheLead) {
+  // A base tilted 30 deg (a torque, a push) and turned 0.1 rad: the level reference keeps roll and pitch
+  // zero and pulls it back; only its heading is held within the lead of the base's.
+  const BaseReferenceLimits limits;
+  ASSERT_TRUE(limits.level_attitude);
+  BaseReferenceIntegrator base(limits);
+  const RigidTransform level(Eigen::Vector3d(2.0, 2.0, 1.0));
+  base.reset(level, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const Eigen::Matrix3d R_tilted = geometry::rotation_z(0.1) * geometry::exp_so3(Eigen::Vector3d(0.52, 0.0, 0.0));
+  const RigidTransform tilted(R_tilted, level.translation());
+  const Eigen::Vector3d tipping(0.5, 0.0, 0.0);  // still tipping at 0.5 rad/s
+  for (int i = 0; i < 100; ++i) {
+    base.step(i, accel(0.0, 0.0, 0.0), false, true, tilted, Eigen::Vector3d::Zero(), tipping, kDt);
+  }
+  const BaseReference& r = base.reference();
+  EXPECT_NEAR(r.X_OI.rotation()(2, 2), 1.0, 1e-12);  // level
+  EXPECT_NEAR(r.w_OI_I.head<2>().norm(), 0.0, 1e-12);  // not tipping with the base
+  EXPECT_NEAR(geometry::yaw_of(r.X_OI.rotation()), 0.0, 1e-12);  // heading within the lead: kept
+  // The heading beyond the lead is held on it, on the side it leads.
+  for (int i = 100; i < 2100; ++i) {
+    base.step(i, accel(0.0, 0.0, 0.0, 0.4), false, false, tilted, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), kDt);
+  }
+  EXPECT_NEAR(base.reference().X_OI.rotation()(2, 2), 1.0, 1e-12);
+  EXPECT_NEAR(geometry::yaw_of(base.reference().X_OI.rotation()), 0.1 + limits.max_angle_lead, 1e-9);
+  EXPECT_LT(base.reference().w_OI_I.z(), 0.4 * kDt + 1e-12);  // its outward turn rate removed
+}
+
 TEST(BaseReferenceIntegrator, BrakesToRestWhenNoPolicyActs) {
   const BaseReferenceLimits limits;
   BaseReferenceIntegrator base(limits);

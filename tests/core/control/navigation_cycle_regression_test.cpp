@@ -1,6 +1,7 @@
 // The navigation cycle's results held equal to those recorded from the implementation before its speed
-// work (commit 3c4274b): a seeded sequence of 90 cycles in three configurations covering every branch the
-// cycle takes (navigation_cycle_sequence.hpp). Rewrites that only reorder floating-point operations may
+// work (commit 3c4274b; the level reference's angle lead changed since, see the recording): a seeded
+// sequence of 90 cycles in three configurations covering every branch the cycle takes
+// (navigation_cycle_sequence.hpp). Rewrites that only reorder floating-point operations may
 // change the results by rounding; anything else shows here.
 #include <gtest/gtest.h>
 
@@ -8,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,18 @@ constexpr std::array<const char*, testing::kValuesPerCycle> kValueNames = {
     "ee_degenerate", "wheel_limited"};
 
 TEST(NavigationCycleRegression, EveryCycleOfTheRecordedSequenceGivesTheRecordedResults) {
+  // PLUMBLINE_RECORD_SEQUENCE=FILE writes the current results in the recording's format (for a change of
+  // behaviour, never for a speed rewrite: its results must stay the recorded ones).
+  if (const char* path = std::getenv("PLUMBLINE_RECORD_SEQUENCE")) {
+    std::FILE* f = std::fopen(path, "w");
+    ASSERT_NE(f, nullptr) << path;
+    for (int c = 0; c < testing::kSequenceConfigurations; ++c) {
+      std::fprintf(f, "// configuration %d\n", c);
+      const std::vector<double> values = testing::run_sequence(c);
+      for (std::size_t i = 0; i < values.size(); ++i) std::fprintf(f, "%.17g,%s", values[i], i % 5 == 4 ? "\n" : " ");
+    }
+    std::fclose(f);
+  }
   double worst = 0.0;
   for (int c = 0; c < testing::kSequenceConfigurations; ++c) {
     const std::vector<double> values = testing::run_sequence(c);

@@ -83,6 +83,18 @@ TEST(ToolPosePredictor, ASampleOlderThanTheHistoryIsReturnedUnchanged) {
   EXPECT_NEAR(X_ST.translation().x(), 0.003 - 0.05 * 0.2, 1e-12);
 }
 
+TEST(ToolPosePredictor, AtMostItsCapacityOfPosesIsKept) {
+  ToolPosePredictor p;
+  for (int i = 0; i <= 1000; ++i) {  // 1 kHz: the 64 newest poses, 63 ms, of the 250 ms asked for
+    p.add_base_pose(i * kNsPerMillisecond, RigidTransform(Eigen::Vector3d(0.05 * i * 1e-3, 1.0, 2.0)));
+  }
+  const TimeNs now = 1000 * kNsPerMillisecond;
+  RigidTransform X_OS;
+  EXPECT_FALSE(p.base_pose_at(now - 64 * kNsPerMillisecond, X_OS));
+  ASSERT_TRUE(p.base_pose_at(now - 63 * kNsPerMillisecond, X_OS));
+  EXPECT_NEAR(X_OS.translation().x(), 0.05 * 0.937, 1e-12);
+}
+
 TEST(ToolPosePredictor, TimeGoingBackStartsTheHistoryOver) {
   ToolPosePredictor p = moving_base(10, 0.05);
   p.add_base_pose(0, RigidTransform(Eigen::Vector3d(5.0, 0.0, 0.0)));
