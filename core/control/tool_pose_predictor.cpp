@@ -34,15 +34,17 @@ bool ToolPosePredictor::base_pose_at(TimeNs t_ns, geometry::RigidTransform& X_OS
 
 geometry::RigidTransform ToolPosePredictor::predict(TimeNs t_ns, TimeNs t_sample_ns,
                                                     const geometry::RigidTransform& X_ST,
-                                                    const Eigen::Vector3d& v_OT_O, double w_z, bool held) const {
+                                                    const Eigen::Matrix3d& R_BO,
+                                                    const Eigen::Vector3d& ee_velocity_B, bool held) const {
   geometry::RigidTransform X_OS_sample, X_OS_now;
   if (!held || t_sample_ns > t_ns || !base_pose_at(t_sample_ns, X_OS_sample) || !base_pose_at(t_ns, X_OS_now)) {
     return X_ST;
   }
   const double age = to_seconds(t_ns - t_sample_ns);
+  const Eigen::Vector3d v_OT_O = R_BO.transpose() * Eigen::Vector3d(ee_velocity_B.x(), ee_velocity_B.y(), 0.0);
   const geometry::RigidTransform X_OT_sample = X_OS_sample * X_ST;
-  const geometry::RigidTransform X_OT(geometry::rotation_z(w_z * age) * X_OT_sample.rotation(),
-                                      X_OT_sample.translation() + age * Eigen::Vector3d(v_OT_O.x(), v_OT_O.y(), 0.0));
+  const geometry::RigidTransform X_OT(geometry::rotation_z(ee_velocity_B.z() * age) * X_OT_sample.rotation(),
+                                      X_OT_sample.translation() + age * v_OT_O);
   return X_OS_now.inverse() * X_OT;
 }
 

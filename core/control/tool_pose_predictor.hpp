@@ -33,11 +33,12 @@ class ToolPosePredictor {
   /// The tool camera's frame S in O at time t_ns (X_OI X_IS), once per cycle in increasing time.
   void add_base_pose(TimeNs t_ns, const geometry::RigidTransform& X_OS);
 
-  /// X_ST at t_ns (the latest base pose added) from the sample X_ST taken at t_sample_ns. `v_OT_O` is the
-  /// tool's commanded planar velocity in O [m/s] (z ignored), `w_z` its yaw rate [rad/s]; `held`: the
-  /// ceiling holds the platform (in contact).
+  /// X_ST at t_ns (the latest base pose added) from the sample X_ST taken at t_sample_ns. `ee_velocity_B`
+  /// is the tool's commanded (v_x, v_y [m/s], w_z [rad/s]) in B (NavigationTelemetry::ee_velocity_B), R_BO
+  /// O's attitude in B; `held`: the ceiling holds the platform (in contact).
   geometry::RigidTransform predict(TimeNs t_ns, TimeNs t_sample_ns, const geometry::RigidTransform& X_ST,
-                                   const Eigen::Vector3d& v_OT_O, double w_z, bool held) const;
+                                   const Eigen::Matrix3d& R_BO, const Eigen::Vector3d& ee_velocity_B,
+                                   bool held) const;
 
   /// X_OS at t_ns, interpolated between the poses added around it; false outside the history.
   bool base_pose_at(TimeNs t_ns, geometry::RigidTransform& X_OS) const;

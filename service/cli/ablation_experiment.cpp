@@ -111,10 +111,9 @@ RunErrors run_once(const AblationOptions& o, AblationConfig config, std::uint64_
       const runtime::StateEstimate est = state.estimate(now, X_ST);
       // Held by the ceiling, the tool moves only with its wheels (control::ToolPosePredictor).
       tool_pose.add_base_pose(now, est.X_OI * extrinsics.X_IS);
-      const Eigen::Vector3d& ee_velocity_B = navigation.last().telemetry.ee_velocity_B;
-      const geometry::RigidTransform X_ST_now = tool_pose.predict(
-          now, tool_t, X_ST, est.X_BO.rotation().transpose() * Eigen::Vector3d(ee_velocity_B.x(), ee_velocity_B.y(), 0.0),
-          ee_velocity_B.z(), in_contact && tool_fresh);
+      const geometry::RigidTransform X_ST_now = tool_pose.predict(now, tool_t, X_ST, est.X_BO.rotation(),
+                                                                  navigation.last().telemetry.ee_velocity_B,
+                                                                  in_contact && tool_fresh);
       if (contact && now >= t_tare_end && !in_contact) {
         const bool compressed = tool_fresh && raw_compression - tare >= kContactCompression;
         const bool touching =

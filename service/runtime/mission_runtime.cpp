@@ -75,11 +75,9 @@ const CycleRecord& MissionRuntime::cycle() {
   // Held by the ceiling, the tool moves only with its wheels: the base's motion since the sample (20 to
   // 37 ms) is taken out of it and the wheels' commanded motion put in (control::ToolPosePredictor).
   tool_pose_.add_base_pose(t, est.X_OI * params_.extrinsics.X_IS);
-  const Eigen::Vector3d& ee_velocity_B = navigation_.last().telemetry.ee_velocity_B;
-  const geometry::RigidTransform X_ST = tool_pose_.predict(
-      t, tool_t_, X_ST_sample,
-      est.X_BO.rotation().transpose() * Eigen::Vector3d(ee_velocity_B.x(), ee_velocity_B.y(), 0.0),
-      ee_velocity_B.z(), in_contact && tool_fresh);
+  const geometry::RigidTransform X_ST = tool_pose_.predict(t, tool_t_, X_ST_sample, est.X_BO.rotation(),
+                                                           navigation_.last().telemetry.ee_velocity_B,
+                                                           in_contact && tool_fresh);
   est.X_OI = leveling_.apply(t, in_contact, est.X_BO, est.X_OI, params_.extrinsics.X_IS.rotation() * X_ST.rotation(),
                              params_.extrinsics.p_IP);
   // Rolling on the ceiling, the tip moves only with the wheels: every prism sample of the contact pins it.

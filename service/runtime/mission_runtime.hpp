@@ -5,9 +5,10 @@
 // robot's IMU stream).
 //
 // A cycle: take the robot's new samples; feed the state source; keep the newest tool pose, depth, pen
-// state and the ages of the prism and VIO streams; in contact, take the estimate's tilt from the tool
-// lying flush with the ceiling (ContactLeveling); turn them into the sequencer's inputs (pen tip
-// X_BT = X_BO X_OI X_IS X_ST, spring compression h_0 - z(p_ST)); step the sequencer; run the navigation
+// state and the ages of the prism and VIO streams; in contact, predict the tool pose for the cycle's time
+// from the older sample (the ceiling holds the tool: control::ToolPosePredictor) and take the estimate's
+// tilt from the tool lying flush with the ceiling (ContactLeveling); turn them into the sequencer's inputs
+// (pen tip X_BT = X_BO X_OI X_IS X_ST, spring compression h_0 - z(p_ST)); step the sequencer; run the navigation
 // cycle with the policies the phase switches on (and the base goal of free flight); send the base
 // reference, wheel speeds and pen command; count every sensor stream's rate and age (SensorHealth).
 // Nothing here allocates per cycle except on phase changes.

@@ -3,6 +3,8 @@
 // wheels' commanded motion put in.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/control/tool_pose_predictor.hpp"
 #include "core/geometry/so3.hpp"
 
@@ -11,7 +13,8 @@ namespace {
 
 using geometry::RigidTransform;
 constexpr TimeNs kCycle = 5 * kNsPerMillisecond;
-const Eigen::Vector3d kStill = Eigen::Vector3d::Zero();
+const Eigen::Vector3d kStill = Eigen::Vector3d::Zero();  // (v_x, v_y, w_z) in B
+const Eigen::Matrix3d kLevel = Eigen::Matrix3d::Identity();  // R_BO
 
 // A tool 0.1 m above S, 3 mm to the side, yawed 0.2 rad.
 const RigidTransform kSample(geometry::rotation_z(0.2), Eigen::Vector3d(0.003, 0.0, 0.1));
@@ -34,12 +37,12 @@ ToolPosePredictor moving_base(int cycles, double speed, double yaw_rate = 0.0) {
 
 TEST(ToolPosePredictor, FreeThePlatformRidesWithTheBase) {
   const ToolPosePredictor p = moving_base(10, 0.05);
-  expect_near(p.predict(10 * kCycle, 4 * kCycle, kSample, kStill, 0.0, false), kSample, 1e-15);
+  expect_near(p.predict(10 * kCycle, 4 * kCycle, kSample, kLevel, kStill, false), kSample, 1e-15);
 }
 
 TEST(ToolPosePredictor, HeldTheBasesMotionSinceTheSampleIsTakenOut) {
   const ToolPosePredictor p = moving_base(10, 0.05);  // the base moved 1.5 mm in the sample's 30 ms
-  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, kStill, 0.0, true);
+  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, kLevel, kStill, true);
   EXPECT_NEAR(X_ST.translation().x(), 0.003 - 0.0015, 1e-12);
   EXPECT_NEAR(X_ST.translation().y(), 0.0, 1e-12);
   EXPECT_NEAR(X_ST.translation().z(), 0.1, 1e-12);
@@ -51,17 +54,25 @@ TEST(ToolPosePredictor, HeldTheToolInOIsKeptWhenTheBaseTurns) {
   RigidTransform X_OS_sample, X_OS_now;
   ASSERT_TRUE(p.base_pose_at(4 * kCycle, X_OS_sample));
   ASSERT_TRUE(p.base_pose_at(10 * kCycle, X_OS_now));
-  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, kStill, 0.0, true);
+  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, kLevel, kStill, true);
   expect_near(X_OS_now * X_ST, X_OS_sample * kSample, 1e-12);
 }
 
 TEST(ToolPosePredictor, HeldTheWheelsCommandedMotionOverTheSamplesAgeIsAdded) {
   const ToolPosePredictor p = moving_base(10, 0.0);
-  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, Eigen::Vector3d(0.05, -0.02, 0.3), 1.0, true);
+  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, kLevel, Eigen::Vector3d(0.05, -0.02, 1.0), true);
   EXPECT_NEAR(X_ST.translation().x(), 0.003 + 0.05 * 0.03, 1e-12);
   EXPECT_NEAR(X_ST.translation().y(), -0.02 * 0.03, 1e-12);
-  EXPECT_NEAR(X_ST.translation().z(), 0.1, 1e-12);  // planar: the velocity's z is ignored
+  EXPECT_NEAR(X_ST.translation().z(), 0.1, 1e-12);
   EXPECT_NEAR(geometry::yaw_of(X_ST.rotation()), 0.2 + 0.03, 1e-12);
+}
+
+TEST(ToolPosePredictor, TheWheelsVelocityInBIsTurnedIntoO) {
+  const ToolPosePredictor p = moving_base(10, 0.0);
+  const Eigen::Matrix3d R_BO = geometry::rotation_z(M_PI / 2.0);  // O's x is B's y
+  const RigidTransform X_ST = p.predict(10 * kCycle, 4 * kCycle, kSample, R_BO, Eigen::Vector3d(0.05, 0.0, 0.0), true);
+  EXPECT_NEAR(X_ST.translation().x(), 0.003, 1e-12);
+  EXPECT_NEAR(X_ST.translation().y(), -0.05 * 0.03, 1e-12);  // along B's x is along O's -y
 }
 
 TEST(ToolPosePredictor, InterpolatesTheBasePoseBetweenCycles) {
@@ -78,8 +89,8 @@ TEST(ToolPosePredictor, InterpolatesTheBasePoseBetweenCycles) {
 TEST(ToolPosePredictor, ASampleOlderThanTheHistoryIsReturnedUnchanged) {
   const ToolPosePredictor p = moving_base(200, 0.05);  // 1 s of poses, 250 ms kept
   const TimeNs now = 200 * kCycle;
-  expect_near(p.predict(now, now - 300 * kNsPerMillisecond, kSample, kStill, 0.0, true), kSample, 1e-15);
-  const RigidTransform X_ST = p.predict(now, now - 200 * kNsPerMillisecond, kSample, kStill, 0.0, true);
+  expect_near(p.predict(now, now - 300 * kNsPerMillisecond, kSample, kLevel, kStill, true), kSample, 1e-15);
+  const RigidTransform X_ST = p.predict(now, now - 200 * kNsPerMillisecond, kSample, kLevel, kStill, true);
   EXPECT_NEAR(X_ST.translation().x(), 0.003 - 0.05 * 0.2, 1e-12);
 }
 
