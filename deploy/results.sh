@@ -87,7 +87,7 @@ for f in ("E2-ee-convergence", "E3-absolute", "E4-relative", "E5-dropout", "E6-y
     for c in ("paper", "default"):
         lines.append(f"- [{f} {c}](results/{f}-{c}.svg)")
 lines += ["", "Where the paper configuration is not within a factor of two of the paper:", "",
-          "- E5 yaw drift with the VIO lost: the paper reports 1.2 deg/s; the simulation drifts about 0.01 deg/s. "
+          "- E5 yaw drift with the VIO lost: the paper reports 1.2 deg/s; the simulation drifts about 0.02 deg/s. "
           "With the VIO lost the yaw is the gyroscope's integral, and its error rate is the bias error left after the "
           "VIO-aided estimate: the ADIS16448's whole turn-on bias (1800 deg/h, Table 1) is 0.5 deg/s, so no bias of "
           "that IMU, estimated or not, turns 1.2 deg/s. The paper's figure must include an effect the paper does not "

@@ -2,7 +2,7 @@
 // (NavigationCycle), against the paper's design validation: free flight near the paper's 22.6 mm with the
 // base's xyz error no larger than about the end-effector's xy error (the paper: 21.6 against 22.6 mm; the
 // disturbance's vertical sigma decides it), frictionless contact almost halving the free-flight error (the
-// paper's ratio 22.6 / 14.5 = 1.56; ours about 1.5: contact removes the base's tilt, docs/mock-robot.md),
+// paper's ratio 22.6 / 14.5 = 1.56; ours 1.58: contact removes the base's tilt, docs/mock-robot.md),
 // compliance without actuation worse than frictionless contact, actuation down to a few millimeters, the
 // full system best. The full run is `plumbline experiment ablation`.
 #include <gtest/gtest.h>
