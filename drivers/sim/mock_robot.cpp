@@ -147,6 +147,7 @@ void MockRobot::apply(const PenCommand& command) { pen_.command(command.extend, 
 geometry::RigidTransform MockRobot::X_ST() const { return (X_BI() * true_extrinsics_.X_IS).inverse() * ee_.X_BT(); }
 
 Eigen::Vector3d MockRobot::disturbance_force() const {
+  if (!controller_.armed()) return Eigen::Vector3d::Zero();
   const double* f = force_disturbance_.value();
   return Eigen::Vector3d(f[0], f[1], f[2]);
 }
@@ -198,10 +199,14 @@ void MockRobot::step() {
   }
   base_.add_force(thrust);
   base_.add_torque_body(command_.torque);
+  // The disturbance is the flight's (turbulence, the rotors' own wash): it acts while the motors run. Both
+  // processes step regardless, so a seed's disturbance in flight does not depend on the time on the ground.
   const double* f = force_disturbance_.step(disturbance_random_);
   const double* tau = torque_disturbance_.step(disturbance_random_);
-  base_.add_force(Eigen::Vector3d(f[0], f[1], f[2]));
-  base_.add_torque_body(Eigen::Vector3d(tau[0], tau[1], tau[2]));
+  if (controller_.armed()) {
+    base_.add_force(Eigen::Vector3d(f[0], f[1], f[2]));
+    base_.add_torque_body(Eigen::Vector3d(tau[0], tau[1], tau[2]));
+  }
   add_floor_forces();
   ee_.add_forces(base_);
 

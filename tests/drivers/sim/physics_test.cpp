@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/geometry/so3.hpp"
 #include "drivers/sim/mock_robot.hpp"
 #include "tests/drivers/sim/sim_test_support.hpp"
 
@@ -28,6 +29,22 @@ TEST(MockRobotPhysics, LandedRobotStaysOnItsLegs) {
   run(robot, 2.0);
   EXPECT_LT((robot.X_BI().translation() - p0).norm(), 1e-3);
   EXPECT_NEAR(p0.z(), s.base.landing_leg_length, 2e-3);
+}
+
+TEST(MockRobotPhysics, TheDisturbanceActsOnlyWhileTheMotorsRun) {
+  // Turbulence and rotor wash are the flight's: a robot resting on its legs with the motors off keeps its
+  // place and heading (the leg grip is viscous, so a torque would turn it), an armed one is pushed about.
+  Scenario s = quiet_scenario(0.0, true);
+  s.disturbance.torque_sigma = 0.5;
+  MockRobot robot(s);
+  const geometry::RigidTransform X0 = robot.X_BI();
+  run(robot, 10.0);
+  EXPECT_LT((robot.X_BI().translation() - X0.translation()).norm(), 1e-3);
+  EXPECT_LT(geometry::log_so3(X0.rotation().transpose() * robot.X_BI().rotation()).norm(), 1e-4);
+  EXPECT_EQ(robot.disturbance_force().norm(), 0.0);
+  robot.apply(reference_in_building(robot, X0.translation() + Eigen::Vector3d(0.0, 0.0, 1.0)));
+  run(robot, 0.1);
+  EXPECT_GT(robot.disturbance_force().norm(), 0.0);
 }
 
 TEST(MockRobotPhysics, BaseHoversUnderGravityCompensation) {
