@@ -62,10 +62,12 @@ struct DepthServoingParams {
 
 /// End-effector following: the base center relative to the tool, -p_ST (x, y) in S, toward zero.
 struct EeFollowingParams {
-  /// alpha 0.2 m/s^2, c 20 mm: k = 14.4 s^-2 (omega 3.8 rad/s), beta 8 1/s (critical 7.6). The damping acts
+  /// alpha 1.6 m/s^2, c 20 mm: k = 115 s^-2 (omega 10.7 rad/s), beta 21.5 1/s (critical). The damping acts
   /// on the velocity relative to the commanded end-effector velocity, so a steadily moving tool is followed
-  /// with no lag; 20 mm is the platform's lateral travel (SPEC 2).
-  AttractorParams attractor{0.2, 8.0, 0.020};
+  /// with no lag; 20 mm is the platform's lateral travel (SPEC 2). At alpha 0.2 (k 14.4 s^-2, before) a base
+  /// that tilts by degrees (docs/mock-robot.md) wandered 27 mm from under the tool in E1's full system and
+  /// held the platform on its end stop half of the time (in MARK all the time on the square); now 18 mm.
+  AttractorParams attractor{1.6, 21.5, 0.020};
   double weight = 1.0;  ///< metric on x, y (paper Table 3)
 };
 

@@ -66,6 +66,9 @@ struct SequenceConfiguration {
 
 inline SequenceConfiguration sequence_configuration(int index) {
   SequenceConfiguration c;
+  // The tuning the sequence was recorded with, where the defaults have been tuned since: the recording
+  // guards the implementation, not the tuning.
+  c.params.policies.ee_following.attractor = {0.2, 8.0, 0.020};
   if (index == 1) {
     c.extrinsics.X_IS = geometry::RigidTransform(geometry::exp_so3(Eigen::Vector3d(0.03, -0.02, 0.25)),
                                                  Eigen::Vector3d(0.01, -0.005, 0.06));
