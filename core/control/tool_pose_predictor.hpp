@@ -43,8 +43,6 @@ class ToolPosePredictor {
   /// X_OS at t_ns, interpolated between the poses added around it; false outside the history.
   bool base_pose_at(TimeNs t_ns, geometry::RigidTransform& X_OS) const;
 
-  void clear() { size_ = 0; }
-
  private:
   struct Entry {
     TimeNs t_ns = 0;
