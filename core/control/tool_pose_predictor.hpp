@@ -6,7 +6,7 @@
 // while the platform rides with the base, but wrong while the ceiling holds it: then the tool moves only
 // with its wheels, and everything the base moved since t_s is read as tool motion. At a few cm/s of base
 // wobble that is 0.5 to 1 mm of believed tip error, which ee_navigation then drives into the real tip
-// (E1 full system: 0.59 mm before, 0.30 mm with this; docs/mock-robot.md).
+// (E1's full system, 4 seeds: 0.51 mm before, 0.32 mm with this; docs/mock-robot.md).
 //
 // While held, the tool's pose in O at the sample's time, X_OT(t_s) = X_OS(t_s) X_ST(t_s) with X_OS(t_s)
 // interpolated in the history of the base's poses, is advanced by the wheels' commanded velocity over
